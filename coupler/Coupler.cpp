@@ -222,7 +222,12 @@ void Coupler::step(RMinimumControl& control, bool& ends) {
         else peer.phases[name.substr(5, name.size() - 7)] += value;
       } else {
         peer.summary[name] = value;
-        merged_.emplace(name, value);
+        if (name == "residual_norm") {  // the largest of the participants', and each one's
+          merged_["residual_norm." + peer.role] = value;
+          merged_["residual_norm"] = std::max(merged_["residual_norm"], value);
+        } else {
+          merged_.emplace(name, value);
+        }
       }
     }
   }

@@ -5,11 +5,19 @@
 namespace flexdie {
 namespace {
 const char* const kQuantities[] = {"stroke", "pressure", "h", "piston_force", "pole_thickness"};
+// After r_min, limit, residual_norm (the largest participant's out-of-balance force relative to
+// its external force): the physical checks of the coupled runs.
+const char* const kChecks[] = {"residual_norm.sheet", "residual_norm.die", "contact_force_z",
+                               "contact.max_penetration", "contact.active", "contact.chatter",
+                               "sheet_volume_change", "die_volume_change", "die_mean_pressure",
+                               "die_min_jacobian"};
 }
 
 HistoryWriter::HistoryWriter(const std::string& path) : file_(path), path_(path) {
   if (!file_) throw UserError("cannot write '" + path + "': check the output folder's permissions");
-  file_ << "increment,stroke,pressure,h,piston_force,pole_thickness,r_min,limit,residual_norm\n";
+  file_ << "increment,stroke,pressure,h,piston_force,pole_thickness,r_min,limit,residual_norm";
+  for (const char* q : kChecks) file_ << ',' << q;
+  file_ << '\n';
   file_.flush();
 }
 
@@ -26,6 +34,10 @@ void HistoryWriter::write(long increment, const std::map<std::string, double>& s
     if (c == ',' || c == '"') c = ';';
   file_ << ',' << r_min << ',' << quoted << ',';
   if (const auto it = summary.find("residual_norm"); it != summary.end()) file_ << it->second;
+  for (const char* q : kChecks) {
+    file_ << ',';
+    if (const auto it = summary.find(q); it != summary.end()) file_ << it->second;
+  }
   file_ << '\n';
   file_.flush();
   if (!file_) throw UserError("writing '" + path_ + "' failed (disk full?)");

@@ -1,6 +1,7 @@
 #include "coupler/NodeToSegmentContact.hpp"
 
 #include <cmath>
+#include <algorithm>
 #include <sstream>
 
 #include "base/Error.hpp"
@@ -8,6 +9,9 @@
 namespace flexdie {
 namespace {
 bool active(const ContactPoint& c) { return c.state != ContactState::Free; }
+// How far (as a fraction of the end segment's length) a slave may lie beyond the master's end
+// and still project onto it.
+constexpr double kEndExtension = 0.05;
 }  // namespace
 
 NodeToSegmentContact::NodeToSegmentContact(const SceneParameters& scene, double length_scale)
@@ -71,8 +75,11 @@ void NodeToSegmentContact::project(const InterfaceSystem& system, const Eigen::M
     const double length2 = d.squaredNorm();
     if (length2 == 0) continue;
     const double xi_free = (xs - xa).dot(d) / length2;
-    // Beyond the ends of the whole master surface: no contact partner.
-    if ((j == 0 && xi_free < -1e-9) || (j + 2 == m.size() && xi_free > 1 + 1e-9)) {
+    // Beyond the ends of the whole master surface by more than kEndExtension of the end
+    // segment: no contact partner. Within it the end segment is extended (contact at its end
+    // node): a slave at a clamped master end (the die's corner under the clamped sheet edge,
+    // off the end only by the wall penalty's compliance) keeps its partner and its force.
+    if ((j == 0 && xi_free < -kEndExtension) || (j + 2 == m.size() && xi_free > 1 + kEndExtension)) {
       beyond_end = true;
       continue;
     }
@@ -89,6 +96,26 @@ void NodeToSegmentContact::project(const InterfaceSystem& system, const Eigen::M
       c.gap = (xs - (xa + xi * d)).dot(c.normal);
     }
   }
+  // Smoothed normal: the nodal normals (mean of the two adjacent segments' normals) interpolated
+  // along the segment, so the normal, and with it a contact force, turns continuously as the
+  // contact point slides over a node instead of jumping by the kink angle.
+  if (c.candidate && m.size() > 2) {
+    auto segmentNormal = [&](std::size_t j) {
+      const Eigen::Vector2d d = x.col(system.globalPoint(pair.master_block, m[j + 1])) -
+                                x.col(system.globalPoint(pair.master_block, m[j]));
+      return outwardNormal(d.normalized(), pair.master_side);
+    };
+    std::size_t j = 0;
+    while (system.globalPoint(pair.master_block, m[j]) != c.master_a) ++j;
+    const Eigen::Vector2d n = segmentNormal(j);
+    const Eigen::Vector2d na = j > 0 ? (n + segmentNormal(j - 1)).normalized() : n;
+    const Eigen::Vector2d nb = j + 2 < m.size() ? (n + segmentNormal(j + 1)).normalized() : n;
+    const Eigen::Vector2d xc = (1 - c.xi) * x.col(c.master_a) + c.xi * x.col(c.master_b);
+    c.normal = ((1 - c.xi) * na + c.xi * nb).normalized();
+    const Eigen::Vector2d t(-c.normal.y(), c.normal.x());
+    c.tangent = t.dot(c.tangent) >= 0 ? t : Eigen::Vector2d(-t);
+    c.gap = (xs - xc).dot(c.normal);
+  }
   // A slave beyond the end of the whole master surface whose nearest remaining candidate is only
   // a segment's end node has no partner: taking that node's segment would give a false normal
   // and a false penetration (seen at the die's top outer corner beside the clamped sheet edge).
@@ -101,14 +128,22 @@ void NodeToSegmentContact::prepare(const InterfaceSystem& system) {
   const Eigen::VectorXd k = system.pointStiffness();
   statistics_ = {};
   const double touch = 1e-9 * length_scale_;
+  // One penalty scale per contact pair: the median over its slave points of the smaller of each
+  // point's two condensed stiffnesses. The smaller one is the material's: at a wall or an axis
+  // the other includes the essential condition's penalty, which must not enter the contact's.
+  std::vector<double> pair_scale(pairs_.size(), 0.0);
+  for (std::size_t k_pair = 0; k_pair < pairs_.size(); ++k_pair) {
+    std::vector<double> s;
+    for (const auto& c : points_)
+      if (c.pair == k_pair) s.push_back(std::min(k[2 * c.slave], k[2 * c.slave + 1]));
+    std::nth_element(s.begin(), s.begin() + s.size() / 2, s.end());
+    if (!s.empty()) pair_scale[k_pair] = s[s.size() / 2];
+  }
   for (auto& c : points_) {
     c.flips = 0;
     project(system, x, c);
-    // The slave's own stiffness along the contact normal and tangent (not the larger component,
-    // which at a wall includes the wall's penalty).
-    const Eigen::Vector2d ks(k[2 * c.slave], k[2 * c.slave + 1]);
-    c.beta_n = normal_factor_ * ks.dot(c.normal.cwiseAbs2());
-    c.beta_t = tangential_factor_ * ks.dot(c.tangent.cwiseAbs2());
+    c.beta_n = normal_factor_ * pair_scale[c.pair];
+    c.beta_t = tangential_factor_ * pair_scale[c.pair];
     if (!c.candidate) {
       if (active(c)) switchState(c, ContactState::Free);  // slid off the master's end
       continue;
@@ -282,6 +317,7 @@ std::map<std::string, double> NodeToSegmentContact::summary() const {
     for (const auto& c : points_)
       if (c.pair == k && active(c)) fz -= (c.lambda_n * c.normal + c.lambda_t * c.tangent).y();
     s["contact_force_z." + pair_parameters_[k].slave] = fz;
+    s["contact_force_z"] += fz;
   }
   s["contact.active"] = statistics_.active;
   s["contact.slipping"] = statistics_.slipping;

@@ -15,9 +15,16 @@
 // (eq. 13's gap-rate term): a penetration is pushed out, an open gap lowers the point's force
 // (it separates when the force reaches zero, r4), so force and gap stay consistent; and
 // m = n (stick) or n - s mu t (slip).
-// Penalties are relative to the slave point's own condensed stiffness along each direction:
-//   beta_n = normal_penalty_factor * (k_r n_r^2 + k_z n_z^2),  beta_t likewise with t,
-//   (k_r, k_z) = the slave point's two diagonal entries of G S G^T.
+// Penalties are relative to the slaves' condensed stiffness, one value per contact pair:
+//   beta_n = normal_penalty_factor * k,  beta_t = tangential_penalty_factor * k,
+//   k = median over the pair's slave points of min(k_r, k_z), (k_r, k_z) = the point's two
+//   diagonal entries of G S G^T; the smaller is the material's (at a wall or an axis the other
+//   holds the essential condition's penalty, which gave a wall corner point a 10^4 x stiffer
+//   contact spring and a correction force of ~1 MN in scene A).
+// Normals are smoothed: nodal normals (the mean of the two adjacent segments') interpolated
+// along the segment, so a sliding contact point's force turns continuously over a node.
+// A slave up to kEndExtension of the end segment's length beyond the master's end projects
+// onto that end (the die corner under the clamped sheet edge); beyond that it has no partner.
 // State changes (R-minimum r4, r5; ARCHITECTURE.md): a free point that would penetrate limits
 // the step where it just touches; an active point whose force would turn tensile limits it where
 // the force is zero; a sticking point whose tangential force would leave the friction cone limits

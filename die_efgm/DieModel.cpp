@@ -4,7 +4,9 @@
 
 #include <chrono>
 
+#include <algorithm>
 #include <fstream>
+#include <numbers>
 #include <limits>
 
 #include "base/Error.hpp"
@@ -89,6 +91,8 @@ CondensedSystem DieModel::condense(const IncrementLoad& load) {
   factorize(context);
   std::vector<double> target_increments(3, 0.0);  // axis, wall, piston (at most)
   if (piston_ >= 0) target_increments[piston_] = stroke_increment_;
+  // The trial: the stroke's rate term plus the out-of-balance force of the committed state
+  // (residual-force correction; the coupler scales the whole trial by r_min).
   f_ = body_->penaltyForce(target_increments) + Gm_.transpose() * lambda_ - internal_force_;
   Y_ = solver_.solve(Eigen::MatrixXd(Gm_.transpose()));
   u0_ = solver_.solve(f_);
@@ -165,9 +169,57 @@ Summary DieModel::commit(double r_min) {
   return summary();
 }
 
+// The coupler's total contact forces on the top-face points replace the die's own sum of
+// interface force increments: the contact force follows the current normal (frictionless: no
+// tangential part), which the increments, each along its own increment's normal, do not.
+void DieModel::setContactForces(const Eigen::VectorXd& point_forces) {
+  if (point_forces.size() != lambda_.size())
+    throw UserError("die: " + std::to_string(point_forces.size()) + " contact force components for " +
+                    std::to_string(lambda_.size() / 2) + " top-face points");
+  if (!point_forces.allFinite())
+    throw NumericalBreakdown("die: non-finite (NaN) contact forces after increment " +
+                             std::to_string(increment_));
+  lambda_ = point_forces;
+  internal_force_ = body_->internalForce();
+}
+
 double DieModel::pistonForce() const {
   return piston_ >= 0 ? body_->penaltyReaction(piston_) : 0.0;
 }
+
+// V = integral of 2 pi r dA = closed integral of pi r^2 dz along the boundary, counterclockwise
+// in (r, z) (Green), exact on the polygon through the boundary points (current positions).
+double DieModel::polygonVolume(bool current) const {
+  const NodeCloud& cloud = body_->cloud();
+  std::vector<Eigen::Vector2d> ring;
+  auto add = [&](DomainSide side, bool reverse) {
+    std::vector<int> nodes = cloud.sideNodes(side);
+    std::sort(nodes.begin(), nodes.end(), [&](int a, int b) {
+      const int axis = (side == DomainSide::Bottom || side == DomainSide::Top) ? 0 : 1;
+      return cloud.position(a)(axis) < cloud.position(b)(axis);
+    });
+    if (reverse) std::reverse(nodes.begin(), nodes.end());
+    for (int n : nodes) {
+      const Eigen::Vector2d X = cloud.position(n);
+      ring.push_back(current ? Eigen::Vector2d(X + body_->displacementAt(body_->shapeFunctions().evaluate(
+                                                       X, false, "die boundary point")))
+                             : X);
+    }
+  };
+  add(DomainSide::Bottom, false);
+  add(DomainSide::Outer, false);
+  add(DomainSide::Top, true);
+  add(DomainSide::Inner, true);
+  double v = 0;
+  for (size_t i = 0; i < ring.size(); ++i) {
+    const Eigen::Vector2d &a = ring[i], &b = ring[(i + 1) % ring.size()];
+    v += (b(1) - a(1)) * (a(0) * a(0) + a(0) * b(0) + b(0) * b(0));
+  }
+  return std::numbers::pi * v / 3;
+}
+
+double DieModel::boundaryVolume() const { return polygonVolume(true); }
+double DieModel::boundaryVolume0() const { return polygonVolume(false); }
 
 Summary DieModel::summary() const {
   Summary s;
@@ -181,6 +233,16 @@ Summary DieModel::summary() const {
   for (const MaterialPoint& p : body_->points()) min_j = std::min(min_j, p.F.determinant());
   s["die_min_jacobian"] = min_j;
   s["die_indefinite_tangent"] = indefinite_tangent_ ? 1.0 : 0.0;
+  // Volume enclosed by the deformed boundary, relative to the initial one, against the
+  // volume-weighted mean pressure -tr(sigma)/3 (the bulk law: dV/V0 ~ -p / K).
+  double pressure = 0, volume = 0;
+  for (const MaterialPoint& p : body_->points()) {
+    const double J = p.F.determinant();
+    pressure += -p.sigma.trace() / 3 * J * p.weight;
+    volume += J * p.weight;
+  }
+  s["die_mean_pressure"] = pressure / volume;
+  s["die_volume_change"] = boundaryVolume() / boundaryVolume0() - 1;
   return s;
 }
 

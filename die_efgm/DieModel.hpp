@@ -35,6 +35,7 @@ class DieModel final : public CoupledParticipant {
   InterfaceGeometry interfaceGeometry() const override;
   CondensedSystem condense(const IncrementLoad& load) override;
   Recovery recover(const Eigen::VectorXd& interface_increment) override;
+  void setContactForces(const Eigen::VectorXd& point_forces) override;
   Summary commit(double r_min) override;
   // <folder>/die_<tag>.csv: per node the reference and current position, the physical
   // displacement u^h(X_I), and the stress and equivalent strain of the nearest material point.
@@ -44,6 +45,8 @@ class DieModel final : public CoupledParticipant {
   const AxisymmetricEfgBody& body() const { return *body_; }
   double stroke() const { return stroke_; }
   double pistonForce() const;
+  double boundaryVolume() const;   // enclosed by the deformed boundary [mm^3]
+  double boundaryVolume0() const;  // initial
   Summary summary() const;
   const Eigen::SparseMatrix<double>& stiffness() const { return K_; }  // K of the last condense
   const Eigen::VectorXd& rightHandSide() const { return f_; }          // f of the last condense
@@ -51,6 +54,7 @@ class DieModel final : public CoupledParticipant {
   const Eigen::VectorXd& trialNodalIncrement() const { return du_; }  // du of the last recover
 
  private:
+  double polygonVolume(bool current) const;
   Eigen::VectorXd outOfBalance() const;
   void factorize(const std::string& context);
 

@@ -74,10 +74,15 @@ Eigen::Matrix<double, 6, 1> SheetBody::elementDofs(const Eigen::VectorXd& q, int
   return q.segment<6>(kDofsPerNode * e);
 }
 
+// A point within this fraction of its yield stress counts as plastic: an r1 landing puts a point
+// on the surface, but the corotational and thickness updates of the commit move it by round-off
+// of the step (~1e-6 sigma_y), which must not give a zero-length r1 step in the next increment.
+constexpr double kYieldTolerance = 1e-4;
+
 void SheetBody::classifyPoints() {
   for (SheetElement& el : elements_)
     for (MaterialPointState& s : el.points)
-      s.plastic = material_.onYieldSurface(s, 1e-6) && s.stress.squaredNorm() > 0;
+      s.plastic = material_.onYieldSurface(s, kYieldTolerance) && s.stress.squaredNorm() > 0;
 }
 
 void SheetBody::assembleInternal(Triplets* K, Eigen::VectorXd* f) const {

@@ -3,6 +3,7 @@
 #include "base/VtkPolyData.hpp"
 
 #include <chrono>
+#include <numbers>
 
 #include <algorithm>
 #include <cmath>
@@ -147,8 +148,10 @@ void SheetModel::assembleTrial(const IncrementLoad& load, Eigen::SparseMatrix<do
   K.resize(N, N);
   K.setFromTriplets(kt.begin(), kt.end());
   trial_dq_ = prescribedIncrements(load);
-  // The coupler scales the whole trial by r_min: divide the out-of-balance force by the
-  // predicted r_min so that about all of it is removed in this increment.
+  // The coupler scales the whole trial by r_min: divide the out-of-balance force by the last
+  // committed r_min (clamped) so that about all of it is removed in this increment. (The sheet's
+  // own r2/r3 predicted it badly in coupled runs, where the die sets the step: scene A's sheet
+  // residual 1-2 % instead of 0.5 %.)
   const double amplification = 1.0 / std::clamp(expected_step_fraction_, 0.02, 1.0);
   rhs = amplification * (pressure_ * f_hat + interface_force_ - f_int) - K * trial_dq_;
   if (control_ == FollowerPressureControl::Pressure) rhs += load.pressure_increment * f_hat;
@@ -231,10 +234,6 @@ Recovery SheetModel::recover(const Eigen::VectorXd& x) {
                              std::to_string(load_.increment));
   Recovery rec;
   rec.limits = body_.stepLimits(trial_dq_);
-  // The smooth limits (r2, r3) predict the next increment's r_min; r1 events are not smooth.
-  expected_step_fraction_ = 1;
-  for (const StepLimit& l : rec.limits)
-    if (l.kind != "r1") expected_step_fraction_ = std::min(expected_step_fraction_, l.value);
   rec.quantity_increments["h"] = trial_dq_(1);
   rec.quantity_increments["pressure"] = trial_dp_;
   recovered_ = true;
@@ -247,6 +246,7 @@ Summary SheetModel::commit(double r_min) {
     throw NumericalBreakdown("sheet: step fraction r_min = " + std::to_string(r_min) +
                              " not positive/finite, increment " + std::to_string(load_.increment));
   body_.advance(r_min * trial_dq_, load_.increment);
+  expected_step_fraction_ = r_min;
   pressure_ += r_min * trial_dp_;
   for (size_t j = 0; j < interface_unknowns_.size(); ++j)
     interface_force_(dof_of_unknown_[interface_unknowns_[j]]) += r_min * trial_interface_force_(j);
@@ -295,6 +295,16 @@ Summary SheetModel::summary() const {
   s["h"] = poleRise();
   s["pressure"] = pressure_;
   s["pole_thickness"] = body_.nodes()[0].thickness;
+  // Metal volume sum 2 pi r_c l t over the elements, relative to the initial one (plastic flow
+  // is isochoric: the change is the elastic part, ~1e-3 at most, plus discretisation).
+  double volume = 0, volume0 = 0;
+  for (int e = 0; e + 1 < int(body_.nodes().size()); ++e) {
+    const SheetNode &a = body_.nodes()[e], &b = body_.nodes()[e + 1];
+    const SheetElement& el = body_.elements()[e];
+    volume += 2 * std::numbers::pi * 0.5 * (a.x(0) + b.x(0)) * (b.x - a.x).norm() * el.thickness;
+    volume0 += 2 * std::numbers::pi * el.radius0 * el.length0 * el.thickness0;
+  }
+  s["sheet_volume_change"] = volume / volume0 - 1;
   double t_min = body_.nodes()[0].thickness;
   for (const SheetNode& n : body_.nodes()) t_min = std::min(t_min, n.thickness);
   s["min_thickness"] = t_min;

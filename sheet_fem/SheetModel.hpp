@@ -10,9 +10,9 @@
 //   [ s e_h^T           0    ] [dp] = [ s dh ]                                    (pole rise)
 // with R = p f_hat + F_c - f_int the out-of-balance force of the committed state (residual-force
 // correction), F_c the interface (contact) forces accumulated from the coupler's answers
-// (f_c = S x - g per increment) or set by setContactForces, r_est the predicted r_min (the
-// sheet's own r2/r3 of the previous increment, in [0.02, 1]: the coupler scales the whole trial
-// by r_min, so R / r_est removes about all of R), e_h the pole's u_z and s a stiffness scale.
+// (f_c = S x - g per increment) or set by setContactForces, r_est the last committed r_min
+// clamped to [0.02, 1] (the coupler scales the whole trial by r_min, so R / r_est removes about
+// all of R when r_min repeats), e_h the pole's u_z and s a stiffness scale.
 // Interface DOFs: u_r, u_z, rotation of every node when a face can touch (bottom_face_contact /
 // top_face_contact), except fixed/prescribed DOFs and, under pole-rise control, the pole's u_z
 // (the control itself; its face point then moves in z by the control increment, which G does not
@@ -82,7 +82,7 @@ class SheetModel : public CoupledParticipant {
   long increment_ = 0;
   Eigen::VectorXd interface_force_;  // F_c on all 3N DOFs
   double last_residual_norm_ = 0;
-  double expected_step_fraction_ = 1;  // the sheet's own r_min of the last increment
+  double expected_step_fraction_ = 1;  // the last committed r_min
 
   // DOF map: unknown index of each nodal DOF, -1 when fixed or prescribed.
   std::vector<int> unknown_of_dof_;

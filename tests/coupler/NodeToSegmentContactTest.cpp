@@ -156,20 +156,25 @@ TEST(NodeToSegmentContact, ASlaveBeyondTheMastersEndHasNoPartner) {
   sheet.geometry.G.setIdentity();
   sheet.geometry.surfaces.push_back({"bottom", {0, 1}, -1});
   CondensedSystem die;
-  die.S = kStiffness * Eigen::Matrix4d::Identity();
-  die.g = Eigen::Vector4d::Zero();
-  die.geometry.points = (Eigen::Matrix2Xd(2, 2) << 5.0, 10.05, -0.1, -0.02).finished();
-  die.geometry.G.resize(4, 4);
+  die.S = kStiffness * Eigen::MatrixXd::Identity(6, 6);
+  die.g = Eigen::VectorXd::Zero(6);
+  // Inside; 0.5 % of the segment beyond the end (within the 5 % extension: projects onto the
+  // end node, as the die's corner under a clamped sheet edge); 10 % beyond (no partner).
+  die.geometry.points = (Eigen::Matrix2Xd(2, 3) << 5.0, 10.05, 11.0, -0.1, -0.02, -0.02).finished();
+  die.geometry.G.resize(6, 6);
   die.geometry.G.setIdentity();
-  die.geometry.surfaces.push_back({"top", {0, 1}, +1});
+  die.geometry.surfaces.push_back({"top", {0, 1, 2}, +1});
   const InterfaceSystem system({"sheet", "die"}, {sheet, die});
   NodeToSegmentContact contact(scene, 1.0);
   contact.prepare(system);
-  ASSERT_EQ(contact.points().size(), 2u);
+  ASSERT_EQ(contact.points().size(), 3u);
   EXPECT_TRUE(contact.points()[0].candidate);
   EXPECT_NEAR(contact.points()[0].gap, 0.1, 1e-14);
   EXPECT_NEAR(contact.points()[0].normal.y(), -1.0, 1e-14);
-  EXPECT_FALSE(contact.points()[1].candidate);
+  EXPECT_TRUE(contact.points()[1].candidate);
+  EXPECT_EQ(contact.points()[1].xi, 1.0);
+  EXPECT_NEAR(contact.points()[1].gap, 0.02, 1e-14);
+  EXPECT_FALSE(contact.points()[2].candidate);
 }
 
 // The same for a rigid tool: a point past the floor's end (x = 12 > 10) has no partner, so a

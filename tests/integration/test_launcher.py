@@ -36,7 +36,11 @@ class FlexdieRun(unittest.TestCase):
         self.assertEqual(len(history), 50)
         self.assertEqual(list(history[0].keys()),
                          ["increment", "stroke", "pressure", "h", "piston_force",
-                          "pole_thickness", "r_min", "limit", "residual_norm"])
+                          "pole_thickness", "r_min", "limit", "residual_norm",
+                          "residual_norm.sheet", "residual_norm.die", "contact_force_z",
+                          "contact.max_penetration", "contact.active", "contact.chatter",
+                          "sheet_volume_change", "die_volume_change", "die_mean_pressure",
+                          "die_min_jacobian"])
         self.assertEqual(history[0]["h"], "")  # the stand-in has no bulge height
         record = json.load(open(os.path.join(out, "run.json")))
         self.assertTrue(record["completed"])

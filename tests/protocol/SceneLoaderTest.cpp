@@ -41,15 +41,18 @@ TEST(SceneLoader, EveryCaseFileParses) {
 // Reference: the numbers of ../shared/SCENES.md, scene A and B.
 TEST(SceneLoader, SceneAHoldsTheNumbersOfScenesMd) {
   const SceneParameters a = loadScene(std::string(FLEXDIE_SOURCE_DIR) + "/cases/al1060_elastic_die.textproto");
-  ASSERT_TRUE(a.sheet && a.die && a.die->hypoelastic);
+  ASSERT_TRUE(a.sheet && a.die && a.die->mooney_rivlin);
   EXPECT_EQ(a.sheet->elements, 33);
   EXPECT_DOUBLE_EQ(a.sheet->material.E, 69800.0);
   EXPECT_DOUBLE_EQ(a.sheet->material.swift.K, 163.0);
   EXPECT_DOUBLE_EQ(a.sheet->material.swift.n, 0.27);
   EXPECT_DOUBLE_EQ(a.sheet->material.swift.eps0, 0.0055);
   EXPECT_EQ(a.die->nodes_radial * a.die->nodes_axial, 456);
-  EXPECT_DOUBLE_EQ(a.die->hypoelastic->E, 10.0);
-  EXPECT_DOUBLE_EQ(a.die->hypoelastic->nu, 0.49);
+  // E = 10, nu = 0.49 as a neo-Hookean solid: C10 = E / (4 (1 + nu)), C01 = 0,
+  // K = E / (3 (1 - 2 nu)); the scene file gives them to 10 digits.
+  EXPECT_NEAR(a.die->mooney_rivlin->C10, 10.0 / (4 * 1.49), 1e-9);
+  EXPECT_EQ(a.die->mooney_rivlin->C01, 0.0);
+  EXPECT_NEAR(a.die->mooney_rivlin->bulk_modulus, 10.0 / (3 * 0.02), 1e-6);
   EXPECT_TRUE(a.sheet->bottom_face_contact);   // named by the contact pair
   EXPECT_FALSE(a.sheet->top_face_contact);     // nothing touches the top face in scene A
   EXPECT_EQ(a.reported_heights, (std::vector<double>{19.5, 30.0}));
