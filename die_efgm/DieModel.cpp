@@ -92,8 +92,10 @@ CondensedSystem DieModel::condense(const IncrementLoad& load) {
   std::vector<double> target_increments(3, 0.0);  // axis, wall, piston (at most)
   if (piston_ >= 0) target_increments[piston_] = stroke_increment_;
   // The trial: the stroke's rate term plus the out-of-balance force of the committed state
-  // (residual-force correction; the coupler scales the whole trial by r_min).
-  f_ = body_->penaltyForce(target_increments) + Gm_.transpose() * lambda_ - internal_force_;
+  // (residual-force correction), divided by the last committed r_min clamped to [0.02, 1] as the
+  // sheet does: the coupler scales the whole trial by r_min, so about all of it is removed.
+  f_ = body_->penaltyForce(target_increments) - body_->penaltyForce({}) +
+       outOfBalance() / std::clamp(last_r_min_, 0.02, 1.0);
   Y_ = solver_.solve(Eigen::MatrixXd(Gm_.transpose()));
   u0_ = solver_.solve(f_);
   Eigen::MatrixXd C = Gm_ * Y_;
@@ -161,6 +163,7 @@ Summary DieModel::commit(double r_min) {
   if (!(r_min > 0 && r_min <= 1.0))
     throw UserError("die: commit fraction r_min must lie in (0, 1], got " + std::to_string(r_min));
   body_->commitIncrement(r_min * du_, increment_);
+  last_r_min_ = r_min;
   if (piston_ >= 0) body_->penalty(piston_).target += r_min * stroke_increment_;
   stroke_ += r_min * stroke_increment_;
   lambda_ += r_min * dlambda_;

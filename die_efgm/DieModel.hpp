@@ -79,6 +79,7 @@ class DieModel final : public CoupledParticipant {
   // Committed-state diagnostics.
   Eigen::VectorXd internal_force_;
   double last_strain_increment_ = 0;
+  double last_r_min_ = 1;  // the last committed r_min (residual-force correction)
 };
 
 }  // namespace flexdie

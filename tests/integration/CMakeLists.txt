@@ -8,7 +8,7 @@ add_dependencies(test_integration flexdie-coupler flexdie-spring-chain flexdie_p
 gtest_discover_tests(test_integration PROPERTIES TIMEOUT 120)
 
 # Failure behaviour and the launcher, driven from Python (Debian's /usr/bin/python3).
-foreach(name failures launcher hydraulic_bulge)
+foreach(name failures launcher hydraulic_bulge coupled_checks)
   add_test(NAME integration.${name}
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_${name}.py -v)
   set_tests_properties(integration.${name} PROPERTIES TIMEOUT 300
