@@ -317,7 +317,7 @@ std::map<std::string, double> NodeToSegmentContact::summary() const {
     for (const auto& c : points_)
       if (c.pair == k && active(c)) fz -= (c.lambda_n * c.normal + c.lambda_t * c.tangent).y();
     s["contact_force_z." + pair_parameters_[k].slave] = fz;
-    s["contact_force_z"] += fz;
+    if (k == 0) s["contact_force_z"] = fz;  // the scene's first pair (the die on the sheet)
   }
   s["contact.active"] = statistics_.active;
   s["contact.slipping"] = statistics_.slipping;
