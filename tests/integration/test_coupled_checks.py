@@ -15,10 +15,14 @@ history.csv, one row per committed increment:
   stays below 1 % once h >= 4 mm; from h = 2 it does not yet (1.5 %, a known gap marked as
   an expected failure below); before h = 2 the external force is under 25 % of its value at
   h = 8 and the first increments of the flat sheet leave up to ~30 N, 2-12 % of it;
-- the reported heights are landed exactly and the run completes.
+- the reported heights are landed exactly and the run completes;
+- sensitivity (separate runs of variants of the same scene): halving both r2 limits (sheet and
+  die, 0.002 -> 0.001) changes the pole thickness at h = 8 by < 1 %; halving or doubling both
+  penalty factors (100 -> 50, 200) changes it by < 0.5 %.
 """
 import csv
 import os
+import re
 import subprocess
 import tempfile
 import unittest
@@ -30,15 +34,19 @@ T0 = 1.0                # sheet thickness of the scene [mm]
 BULK = 10.0 / (3 * 0.02)  # the die's K = E / (3 (1 - 2 nu)) with E = 10, nu = 0.49 [MPa]
 
 
+def run(scene, out):
+    subprocess.run([os.path.join(BIN, "flexdie-coupler"), "--scene", scene, "--launch",
+                    "--output", out], check=True, timeout=300)
+    with open(os.path.join(out, "history.csv")) as f:
+        return [{k: (float(v) if k != "limit" and v != "" else v) for k, v in r.items()}
+                for r in csv.DictReader(f)]
+
+
 class CoarseSceneA(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         cls.out = tempfile.mkdtemp(prefix="flexdie_coarse_a_")
-        subprocess.run([os.path.join(BIN, "flexdie-coupler"), "--scene", SCENE, "--launch",
-                        "--output", cls.out], check=True, timeout=300)
-        with open(os.path.join(cls.out, "history.csv")) as f:
-            cls.rows = [{k: (float(v) if k != "limit" and v != "" else v) for k, v in r.items()}
-                        for r in csv.DictReader(f)]
+        cls.rows = run(SCENE, cls.out)
 
     def test_reaches_its_target_height_exactly(self):
         self.assertAlmostEqual(self.rows[-1]["h"], 8.0, delta=1e-9 * 8)
@@ -90,6 +98,46 @@ class CoarseSceneA(unittest.TestCase):
 
     def test_no_contact_chatter(self):
         self.assertEqual(max(r["contact.chatter"] for r in self.rows), 0)
+
+
+class Sensitivity(unittest.TestCase):
+    """Variants of the coarse scene written next to their output; pole thickness at h = 8."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.folder = tempfile.mkdtemp(prefix="flexdie_coarse_a_variants_")
+        cls.text = open(SCENE).read()
+
+    def pole_thickness(self, name, text):
+        path = os.path.join(self.folder, name + ".textproto")
+        with open(path, "w") as f:
+            f.write(text)
+        rows = run(path, os.path.join(self.folder, name))
+        self.assertAlmostEqual(rows[-1]["h"], 8.0, delta=1e-9 * 8)
+        return rows[-1]["pole_thickness"]
+
+    def with_penalty(self, factor):
+        return self.text.replace(
+            "end {", "numerics { normal_penalty_factor: %g tangential_penalty_factor: %g }\nend {"
+            % (factor, factor), 1)
+
+    def test_halving_r2_changes_the_pole_thickness_by_less_than_one_percent(self):
+        base = self.pole_thickness("base", self.text)
+        halved = re.sub(r"strain_increment_limit: 0\.002", "strain_increment_limit: 0.001",
+                        self.text)
+        self.assertEqual(halved.count("strain_increment_limit: 0.001"), 2)
+        t = self.pole_thickness("r2_halved", halved)
+        print("pole thickness at h = 8: r2 0.002 %.6f, 0.001 %.6f (%+.3f %%)"
+              % (base, t, 100 * (t / base - 1)))
+        self.assertLess(abs(t / base - 1), 0.01)
+
+    def test_penalty_factors_do_not_change_the_answer(self):
+        base = self.pole_thickness("penalty_100", self.with_penalty(100))
+        for factor in (50, 200):
+            t = self.pole_thickness("penalty_%d" % factor, self.with_penalty(factor))
+            print("pole thickness at h = 8: penalty 100 %.6f, %d %.6f (%+.3f %%)"
+                  % (base, factor, t, 100 * (t / base - 1)))
+            self.assertLess(abs(t / base - 1), 0.005)
 
 
 if __name__ == "__main__":
