@@ -7,6 +7,16 @@ target_link_libraries(test_integration PRIVATE flexdie_coupler flexdie_fixtures 
 add_dependencies(test_integration flexdie-coupler flexdie-spring-chain flexdie_python_proto)
 gtest_discover_tests(test_integration PROPERTIES TIMEOUT 120)
 
+# The same for a coupled forming scene: the real sheet and die classes in one process against
+# their executables.
+add_executable(test_coupled_identity CoupledRunIdentityTest.cpp)
+target_compile_definitions(test_coupled_identity PRIVATE
+  FLEXDIE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FLEXDIE_BINARY_DIR="${PROJECT_BINARY_DIR}")
+target_link_libraries(test_coupled_identity PRIVATE flexdie_coupler flexdie_sheet_fem
+  flexdie_die_efgm GTest::gtest_main)
+add_dependencies(test_coupled_identity flexdie-coupler flexdie-sheet flexdie-die)
+gtest_discover_tests(test_coupled_identity PROPERTIES TIMEOUT 120)
+
 # Failure behaviour and the launcher, driven from Python (Debian's /usr/bin/python3).
 foreach(name failures launcher hydraulic_bulge coupled_checks)
   add_test(NAME integration.${name}
