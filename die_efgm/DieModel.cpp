@@ -123,7 +123,13 @@ CondensedSystem DieModel::condense(const IncrementLoad& load) {
 // physical negative stiffness -p |skew grad u|^2 of the rotational modes and may be indefinite;
 // the condensation stays exact with an LU factorisation of the same K (UMFPACK), and the coupled
 // system S + Kc is positive definite whenever the monolithic one is.
+// Once indefinite, the tangent usually stays so (the die's pressure only grows): LU first then,
+// retrying Cholesky every 50 increments, instead of a failed Cholesky in every increment.
 void DieModel::factorize(const std::string& context) {
+  if (indefinite_tangent_ && increment_ % 50 != 0) {
+    solver_.factorize(K_, Symmetry::General, context + " (indefinite, LU)");
+    return;
+  }
   try {
     solver_.factorize(K_, Symmetry::SymmetricPositiveDefinite, context);
     indefinite_tangent_ = false;
