@@ -195,8 +195,8 @@ struct EndCondition {
 };
 
 struct NumericsParameters {
-  double normal_penalty_factor = 100;    // beta_n relative to the condensed stiffness scale
-  double tangential_penalty_factor = 100; // beta_t relative likewise
+  double normal_penalty_factor = 300;    // beta_n relative to the condensed stiffness scale
+  double tangential_penalty_factor = 300; // beta_t relative likewise
   double min_step_fraction = 1e-6;       // r_min below this after a state switch: error
   double handshake_timeout_s = 30;       // waiting for participants to connect [s]
   double reply_timeout_s = 0;            // waiting for one reply; 0 = wait while the peer lives
