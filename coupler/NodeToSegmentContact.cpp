@@ -12,6 +12,9 @@ bool active(const ContactPoint& c) { return c.state != ContactState::Free; }
 // How far (as a fraction of the end segment's length) a slave may lie beyond the master's end
 // and still project onto it.
 constexpr double kEndExtension = 0.05;
+// A state change due within this fraction of the trial is made at once (r = 0) and the
+// interface system solved again, instead of a step of that length.
+constexpr double kImmediateFraction = 1e-5;
 }  // namespace
 
 NodeToSegmentContact::NodeToSegmentContact(const SceneParameters& scene, double length_scale)
@@ -217,14 +220,18 @@ int NodeToSegmentContact::evaluate(const Eigen::VectorXd& d) {
       continue;
     }
     const double scale = std::max(std::abs(c.lambda_n), std::abs(c.dlambda_n));
-    // r = 0 changes: a point with no force that would pull apart separates now.
+    // r = 0 changes: a point with no force that would pull apart separates now; a sticking
+    // point that would reach the friction cone within kImmediateFraction of the trial slips now
+    // (it lies on the cone up to round-off of an earlier landing; its r5 would be a zero step).
+    const double r5 = stickSlipFraction(c);
     if (c.lambda_n <= 1e-12 * scale && c.dlambda_n < 0) {
       switchState(c, ContactState::Free);
       ++switched;
-    } else if (mu > 0 && c.state == ContactState::Stick &&
-               std::abs(c.lambda_t) >= mu * c.lambda_n * (1 - 1e-12) && c.lambda_n > 0 &&
-               std::abs(c.lambda_t + c.dlambda_t) > mu * (c.lambda_n + c.dlambda_n)) {
-      switchState(c, ContactState::Slip);  // on the cone and pushed outward: slips now
+    } else if (mu > 0 && c.state == ContactState::Stick && r5 < kImmediateFraction) {
+      // On the cone (or a new contact with no force yet) and pushed outward: slips now, in the
+      // direction of the trial's tangential force.
+      switchState(c, ContactState::Slip);
+      c.slip_sign = c.lambda_t + c.dlambda_t > 0 ? -1 : 1;
       ++switched;
     } else if (mu > 0 && c.state == ContactState::Slip && c.slip_sign * c.dgap_t < 0) {
       switchState(c, ContactState::Stick);  // the slip reverses: sticks now
@@ -233,6 +240,19 @@ int NodeToSegmentContact::evaluate(const Eigen::VectorXd& d) {
   }
   statistics_.resolves += switched > 0;
   return switched;
+}
+
+// r5: the fraction of the trial at which a sticking point's tangential force reaches the
+// friction cone, |lambda_t + r dlambda_t| = mu (lambda_n + r dlambda_n); 1 if it stays inside
+// within the trial, 0 if it is on or beyond the cone and pushed outward.
+double NodeToSegmentContact::stickSlipFraction(const ContactPoint& c) const {
+  const double mu = pair_parameters_[c.pair].friction;
+  if (!(mu > 0) || c.state != ContactState::Stick) return 1;
+  const double lt = c.lambda_t + c.dlambda_t, ln = c.lambda_n + c.dlambda_n;
+  if (std::abs(lt) <= mu * ln) return 1;
+  const double s = lt > 0 ? 1.0 : -1.0;
+  const double r = (s * mu * c.lambda_n - c.lambda_t) / (c.dlambda_t - s * mu * c.dlambda_n);
+  return std::clamp(r, 0.0, 1.0);
 }
 
 std::string NodeToSegmentContact::describe(const ContactPoint& c) const {
@@ -246,7 +266,6 @@ std::vector<LimitCandidate> NodeToSegmentContact::limits() const {
   std::vector<LimitCandidate> out;
   for (const auto& c : points_) {
     if (!c.candidate) continue;
-    const double mu = pair_parameters_[c.pair].friction;
     if (!active(c)) {
       if (c.gap > 0 && c.gap + c.dgap_n < 0)
         out.push_back({c.gap / -c.dgap_n, "r4", "coupler", describe(c) + " touches"});
@@ -255,14 +274,8 @@ std::vector<LimitCandidate> NodeToSegmentContact::limits() const {
     if (c.flips >= 3) continue;
     if (c.lambda_n + c.dlambda_n < 0 && c.lambda_n > 0)
       out.push_back({c.lambda_n / -c.dlambda_n, "r4", "coupler", describe(c) + " separates"});
-    if (mu > 0 && c.state == ContactState::Stick) {
-      const double lt = c.lambda_t + c.dlambda_t, ln = c.lambda_n + c.dlambda_n;
-      if (std::abs(lt) > mu * ln) {
-        const double s = lt > 0 ? 1.0 : -1.0;
-        const double r = (s * mu * c.lambda_n - c.lambda_t) / (c.dlambda_t - s * mu * c.dlambda_n);
-        if (r > 0 && r < 1) out.push_back({r, "r5", "coupler", describe(c) + " starts to slip"});
-      }
-    }
+    if (const double r = stickSlipFraction(c); r < 1)
+      out.push_back({r, "r5", "coupler", describe(c) + " starts to slip"});
   }
   return out;
 }

@@ -102,6 +102,7 @@ class NodeToSegmentContact {
   void setUp(const InterfaceSystem& system);
   void project(const InterfaceSystem& system, const Eigen::Matrix2Xd& x, ContactPoint& c) const;
   Eigen::Vector2d forceDirection(const ContactPoint& c) const;  // m = n or n - s mu t
+  double stickSlipFraction(const ContactPoint& c) const;        // r5 of a sticking point
   void switchState(ContactPoint& c, ContactState to);
   std::string describe(const ContactPoint& c) const;
 

@@ -142,6 +142,23 @@ TEST(NodeToSegmentContact, AStickingPointSlipsExactlyOnTheFrictionCone) {
   EXPECT_NEAR(contact.points()[0].lambda_t, -0.2 * contact.points()[0].lambda_n, 1e-9);
 }
 
+// A new contact (no force yet) whose first trial leaves the friction cone at once slips at
+// r = 0: the state is switched and the system solved again, never a zero-length r5 step (scene B
+// stopped with r5 = 0 at such a point). Then the friction force lies on the cone and opposes the
+// motion: lambda_t = -mu lambda_n to round-off.
+TEST(NodeToSegmentContact, ANewContactOutsideTheConeSlipsAtOnceNotAZeroStep) {
+  NodeToSegmentContact contact(floorScene(0.2), 1.0);
+  const Step s = increment(contact, onePoint({3.0, 0.0}, {50.0, -100.0}));
+  EXPECT_EQ(s.resolves, 1);
+  EXPECT_EQ(s.limit.rfind("r5", 0), std::string::npos) << s.limit;
+  EXPECT_GT(s.r_min, 0.5);
+  EXPECT_EQ(contact.points()[0].state, ContactState::Slip);
+  EXPECT_GT(contact.points()[0].lambda_n, 0.0);
+  EXPECT_NEAR(contact.points()[0].lambda_t, -0.2 * contact.points()[0].lambda_n,
+              1e-12 * contact.points()[0].lambda_n);
+  EXPECT_GT(s.d.x(), 0.0);
+}
+
 // A slave beyond the end of a deformable master surface has no partner (no false normal from
 // the end node's segment), while one above the master's span is a candidate with the segment's
 // normal. Master: "sheet.bottom" from (0, 0) to (10, 0), outward normal -z (outward_side -1).
