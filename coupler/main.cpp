@@ -72,6 +72,16 @@ std::string defaultEndpoint(const std::string& folder) {
   return "ipc:///tmp/flexdie-" + std::to_string(getpid()) + ".ipc";
 }
 
+// PNG plots and report.md (tools/flexdie_report.py, matplotlib) of what the folder holds, also
+// after a run that stopped early (report.md then says why); a failure here loses no data.
+void writeReport(const std::string& folder) {
+  const std::string command = std::string("/usr/bin/python3 ") + FLEXDIE_SOURCE_DIR +
+                              "/tools/flexdie_report.py '" + folder + "'";
+  if (std::system(command.c_str()) != 0)
+    std::cerr << "flexdie-coupler: warning: the report (" << command << ") failed; the run's "
+              << "data in " << folder << " is complete" << std::endl;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -80,6 +90,7 @@ int main(int argc, char** argv) {
   std::unique_ptr<ZmqRouterHub> hub;
   std::unique_ptr<Coupler> coupler;
   ProcessLauncher launcher;
+  std::string report_folder;  // set when the scene asks for plots
   std::signal(SIGINT, Coupler::requestStop);   // Ctrl-C or kill: stop cleanly, keep the output
   std::signal(SIGTERM, Coupler::requestStop);
   try {
@@ -88,6 +99,7 @@ int main(int argc, char** argv) {
     const std::string folder =
         fs::absolute(options.count("output") ? options.at("output") : scene.output.folder);
     fs::create_directories(folder);
+    if (scene.output.plots) report_folder = folder;
     const std::string bin = fs::canonical("/proc/self/exe").parent_path();
     const double handshake_timeout = options.count("handshake-timeout")
                                          ? secondsOption("handshake-timeout", options.at("handshake-timeout"))
@@ -135,14 +147,7 @@ int main(int argc, char** argv) {
     coupler->writeRecord(true, "end condition reached");
     for (const auto& failure : launcher.waitAll(10.0))
       throw UserError("after the run, participant " + failure);
-    if (scene.output.plots) {
-      // PNG plots and report.md (tools/flexdie_report.py, matplotlib); a failure here loses no data.
-      const std::string command = std::string("/usr/bin/python3 ") + FLEXDIE_SOURCE_DIR +
-                                  "/tools/flexdie_report.py '" + folder + "'";
-      if (std::system(command.c_str()) != 0)
-        std::cerr << "flexdie-coupler: warning: the report (" << command << ") failed; the run's "
-                  << "data in " << folder << " is complete" << std::endl;
-    }
+    if (!report_folder.empty()) writeReport(report_folder);
     if (!options.count("progress"))
       std::cerr << "flexdie-coupler: " << scene.name << " finished after " << increments
                 << " increments; output in " << folder << std::endl;
@@ -158,6 +163,7 @@ int main(int argc, char** argv) {
     }
     launcher.waitAll(3.0);
     launcher.terminateAll(2.0);
+    if (!report_folder.empty() && coupler && coupler->increment() > 1) writeReport(report_folder);
     return 1;
   }
 }
