@@ -123,6 +123,9 @@ struct DieParameters {
   bool piston = true;           // u_z = stroke at z = 0, frictionless
   bool symmetry_axis = true;    // u_r = 0 at r = 0
   double strain_increment_limit = 0.002;   // r2 of the die
+  // r2 from each background cell's volume-mean strain increment (the paper's "for each
+  // element") instead of the largest one at any integration point (default, stricter).
+  bool strain_increment_cell_mean = false;
 };
 
 // ---- rigid tools -------------------------------------------------------------------------

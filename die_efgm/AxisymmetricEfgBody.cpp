@@ -378,10 +378,11 @@ Eigen::SparseMatrix<double> AxisymmetricEfgBody::displacementMap(
 // velocity-gradient increment dL = dF F_mid^{-1}; the cell mean of tr(d eps) replaces each
 // point's own (B-bar), then the material law advances the stress.
 void AxisymmetricEfgBody::advanceCell(const Cell& cell, const Eigen::VectorXd& du,
-                                      std::vector<PointState>* out,
+                                      std::vector<PointState>* out, bool cell_mean,
                                       StrainIncrementMeasure& measure) const {
   const int nq = int(cell.points.size());
   std::vector<Eigen::Matrix3d> Fnew(nq), deps(nq), dspin(nq);
+  std::vector<double> vq(nq);
   double theta_volume = 0, mid_volume = 0, new_volume = 0, reference = 0;
   for (int q = 0; q < nq; ++q) {
     const MaterialPoint& p = points_[cell.points[q]];
@@ -399,6 +400,7 @@ void AxisymmetricEfgBody::advanceCell(const Cell& cell, const Eigen::VectorXd& d
     deps[q] = 0.5 * (dL + dL.transpose());
     dspin[q] = 0.5 * (dL - dL.transpose());
     const double vmid = p.weight * Fmid.determinant();
+    vq[q] = vmid;
     const double jnew = Fnew[q].determinant();
     measure.min_jacobian = std::min(measure.min_jacobian, jnew);
     theta_volume += vmid * deps[q].trace();
@@ -407,15 +409,21 @@ void AxisymmetricEfgBody::advanceCell(const Cell& cell, const Eigen::VectorXd& d
     reference += p.weight;
   }
   const double theta = theta_volume / mid_volume, cell_jacobian = new_volume / reference;
+  Eigen::Matrix3d mean = Eigen::Matrix3d::Zero();
   for (int q = 0; q < nq; ++q) {
     const int index = cell.points[q];
     Eigen::Matrix3d e = deps[q];
     if (meshfree_.volumetric_projection)
       e += (theta - e.trace()) / 3.0 * Eigen::Matrix3d::Identity();
-    const double largest = voigt::largestPrincipal(e);
+    mean += vq[q] / mid_volume * e;
+    const double largest = cell_mean ? 0.0 : voigt::largestPrincipal(e);
     if (largest > measure.largest) {
       measure.largest = largest;
       measure.point = index;
+    }
+    if (cell_mean && q + 1 == nq && voigt::largestPrincipal(mean) > measure.largest) {
+      measure.largest = voigt::largestPrincipal(mean);
+      measure.point = cell.points[nq / 2];  // the cell's central point names it
     }
     if (!out) continue;
     PointState& p = (*out)[index];
@@ -433,9 +441,10 @@ void AxisymmetricEfgBody::advanceCell(const Cell& cell, const Eigen::VectorXd& d
   }
 }
 
-StrainIncrementMeasure AxisymmetricEfgBody::measureIncrement(const Eigen::VectorXd& du) const {
+StrainIncrementMeasure AxisymmetricEfgBody::measureIncrement(const Eigen::VectorXd& du,
+                                                             bool cell_mean) const {
   StrainIncrementMeasure measure;
-  for (const Cell& cell : cells_) advanceCell(cell, du, nullptr, measure);
+  for (const Cell& cell : cells_) advanceCell(cell, du, nullptr, cell_mean, measure);
   return measure;
 }
 
@@ -443,7 +452,7 @@ void AxisymmetricEfgBody::commitIncrement(const Eigen::VectorXd& du, long increm
   FLEXDIE_ASSERT(du.size() == dofCount(), "nodal increment of the wrong size");
   StrainIncrementMeasure measure;
   std::vector<PointState> updated(points_.size());
-  for (const Cell& cell : cells_) advanceCell(cell, du, &updated, measure);
+  for (const Cell& cell : cells_) advanceCell(cell, du, &updated, false, measure);
   for (size_t q = 0; q < updated.size(); ++q) {
     if (!(updated[q].F.determinant() > 0) || !updated[q].sigma.allFinite())
       throw NumericalBreakdown("die: " + pointName(int(q), points_[q]) +

@@ -147,7 +147,8 @@ Recovery DieModel::recover(const Eigen::VectorXd& interface_increment) {
   dlambda_ = S_ * (interface_increment - d0_);
   du_ = u0_ + Y_ * dlambda_;
   recovered_ = true;
-  const StrainIncrementMeasure measure = body_->measureIncrement(du_);
+  const StrainIncrementMeasure measure =
+      body_->measureIncrement(du_, parameters_.strain_increment_cell_mean);
   last_strain_increment_ = measure.largest;
   Recovery recovery;
   StepLimit r2;

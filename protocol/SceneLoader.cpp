@@ -236,6 +236,7 @@ DieParameters readDie(const SceneReader& in, const Node& node) {
   d.container_wall = in.flag(node, "container_wall", d.container_wall);
   d.piston = in.flag(node, "piston", d.piston);
   d.strain_increment_limit = in.number(node, "strain_increment_limit", {1e-6, 0.1}, d.strain_increment_limit);
+  d.strain_increment_cell_mean = in.flag(node, "strain_increment_cell_mean", d.strain_increment_cell_mean);
   return d;
 }
 

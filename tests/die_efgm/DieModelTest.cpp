@@ -177,6 +177,23 @@ TEST(DieModel, StrainIncrementLimit) {
   EXPECT_EQ(recovery.quantity_increments.at("stroke"), 1.0);
 }
 
+// The paper's per-element r2 (strain_increment_cell_mean): each background cell's volume-mean
+// strain increment. Its largest principal value is at most the largest over the cell's points
+// (lambda_max is convex), so the cell-mean r2 is never stricter; the same trial as above.
+TEST(DieModel, CellMeanStrainIncrementIsNeverLargerThanThePointMaximum) {
+  DieModel die(sceneA());
+  IncrementLoad load;
+  load.increment = 1;
+  load.stroke_increment = 1.0;
+  const CondensedSystem system = die.condense(load);
+  die.recover(plateAnswer(system, 1e3));
+  const double point = die.body().measureIncrement(die.trialNodalIncrement(), false).largest;
+  const double cell = die.body().measureIncrement(die.trialNodalIncrement(), true).largest;
+  EXPECT_GT(cell, 0.0);
+  EXPECT_LE(cell, point * (1 + 1e-12));
+  std::printf("  largest principal strain increment: point %.4e, cell mean %.4e\n", point, cell);
+}
+
 // A cloud too sparse for its supports stops at construction (increment 0) with the neighbour
 // count in the message, never with a wrong answer.
 TEST(DieModel, TooSmallSupportsStopWithADiagnostic) {
