@@ -187,10 +187,18 @@ void Coupler::step(RMinimumControl& control, bool& ends) {
   if (contact_)
     for (const auto& l : contact_->limits()) limits.push_back(l);
   StepDecision decision = control.decide(limits, merged_, increments);
-  if (decision.r_min < scene_.numerics.min_step_fraction)
+  if (decision.r_min < scene_.numerics.min_step_fraction) {
+    // The state the run stopped in, for the diagnosis (e.g. a die crushed in a corner: its
+    // smallest det F far below 1 while the mean pressure is a few MPa).
+    std::string state;
+    for (const char* key : {"h", "stroke", "die_min_jacobian", "die_mean_pressure", "residual_norm",
+                            "contact.max_penetration"})
+      if (const auto it = merged_.find(key); it != merged_.end())
+        state += std::string(state.empty() ? "" : ", ") + key + " = " + std::to_string(it->second);
     throw NumericalBreakdown("increment " + std::to_string(increment_) + ": r_min = " +
                              std::to_string(decision.r_min) + " below min_step_fraction, set by " +
-                             decision.controlling);
+                             decision.controlling + "; last committed state: " + state);
+  }
   ends = decision.ends || (scene_.end.increments && increment_ >= *scene_.end.increments);
   if (ends) decision.output_tags.push_back("final");
 
