@@ -1,4 +1,5 @@
-// Partitioned three-process run = in-process run, for a coupled forming scene with contact
+// Identities of a coupled forming run with contact (1) and (2) below.
+// (1) Partitioned three-process run = in-process run, for a coupled forming scene with contact
 // (coarse scene A, tests/integration/scenes/coarse_scene_a.textproto, to h = 8): the same sheet
 // and die classes in threads joined by in-memory channels, against flexdie-coupler --launch with
 // flexdie-sheet and flexdie-die as processes over ZeroMQ. The arithmetic is the same, so every
@@ -14,7 +15,11 @@
 #include <fstream>
 #include <sstream>
 
+#include "base/SparseSolver.hpp"
 #include "coupler/InProcessRun.hpp"
+#include "coupler/InterfaceSystem.hpp"
+#include "coupler/NodeToSegmentContact.hpp"
+#include "coupler/RMinimumControl.hpp"
 #include "die_efgm/DieModel.hpp"
 #include "protocol/SceneLoader.hpp"
 #include "sheet_fem/SheetModel.hpp"
@@ -75,6 +80,103 @@ TEST(CoupledRunIdentity, ThreeProcessesEqualTheInProcessRunOnCoarseSceneA) {
     }
   std::printf("  %ld increments, largest relative difference %.1e\n", increments, worst);
   EXPECT_NEAR(b.back()[2], 8.0, 1e-9 * 8);
+}
+
+// Partitioned = monolithic over the whole coarse run: the participants are driven as the
+// coupler drives them (condense, interface solve with contact and its state switches, recover,
+// R-minimum, commit, contact totals), and in every increment the same increment is also solved
+// monolithically, without condensation: the sheet's reduced system and the die's full system
+// side by side, joined by the contact matrix on the stacked point displacements D = B z,
+//   (blockdiag(K_sheet, K_die) + B^T Kc B) z = [f_sheet; f_die] + B^T fc,
+// B = [G_sheet E_sheet, 0; 0, G_die] (E_sheet picks the interface unknowns). The Schur
+// complements are exact, so every participant's trial increment must agree; asserted 1e-8
+// relative (the penalty makes the coupled matrix ~1e6 times stiffer than the bodies).
+TEST(CoupledRunIdentity, PartitionedEqualsMonolithicInEveryIncrementOfCoarseSceneA) {
+  const SceneParameters scene = loadScene(kScene);
+  SheetModel sheet(scene);
+  DieModel die(scene);
+  NodeToSegmentContact contact(scene, scene.sheet->thickness);
+  std::vector<Target> targets = {{"h", *scene.end.bulge_height, "", true}};
+  RMinimumControl control(targets);
+  std::map<std::string, double> state = {{"h", 0.0}};
+  double worst = 0;
+  long increments = 0;
+  for (bool ends = false; !ends && increments < 400;) {
+    IncrementLoad load;
+    load.increment = ++increments;
+    load.stroke_increment = scene.loading.trial_increment;
+    CondensedSystem cs = sheet.condense(load), cd = die.condense(load);
+    const Eigen::SparseMatrix<double> Gs = cs.geometry.G, Gd = cd.geometry.G;
+    const InterfaceSystem system({"sheet", "die"}, {cs, cd});
+    contact.prepare(system);
+    InterfaceSolution solution;
+    ContactContribution c;
+    for (int pass = 0;; ++pass) {
+      ASSERT_LT(pass, 100);
+      c = contact.contribution(system);
+      solution = system.solve(c, "identity test");
+      if (contact.evaluate(solution.point_displacements) == 0) break;
+    }
+    const Recovery rs = sheet.recover(solution.dx[0]), rd = die.recover(solution.dx[1]);
+
+    // The monolithic solve of the same increment.
+    const auto& S = sheet.lastSystem();
+    const Eigen::SparseMatrix<double>& Kd = die.stiffness();
+    const Eigen::Index ns = S.K.rows(), nd = Kd.rows(), ms = Gs.rows(), md = Gd.rows();
+    Eigen::SparseMatrix<double> E(Eigen::Index(S.interface.size()), ns);
+    std::vector<Eigen::Triplet<double>> t;
+    for (std::size_t j = 0; j < S.interface.size(); ++j) t.emplace_back(Eigen::Index(j), S.interface[j], 1.0);
+    E.setFromTriplets(t.begin(), t.end());
+    const Eigen::SparseMatrix<double> Bs = Gs * E, Bd = Gd * die.interfaceMap();
+    t.clear();
+    for (int k = 0; k < Bs.outerSize(); ++k)
+      for (Eigen::SparseMatrix<double>::InnerIterator it(Bs, k); it; ++it)
+        t.emplace_back(it.row(), it.col(), it.value());
+    for (int k = 0; k < Bd.outerSize(); ++k)
+      for (Eigen::SparseMatrix<double>::InnerIterator it(Bd, k); it; ++it)
+        t.emplace_back(ms + it.row(), ns + it.col(), it.value());
+    Eigen::SparseMatrix<double> B(ms + md, ns + nd), K(ns + nd, ns + nd);
+    B.setFromTriplets(t.begin(), t.end());
+    t.clear();
+    for (int k = 0; k < S.K.outerSize(); ++k)
+      for (Eigen::SparseMatrix<double>::InnerIterator it(S.K, k); it; ++it)
+        t.emplace_back(it.row(), it.col(), it.value());
+    for (int k = 0; k < Kd.outerSize(); ++k)
+      for (Eigen::SparseMatrix<double>::InnerIterator it(Kd, k); it; ++it)
+        t.emplace_back(ns + it.row(), ns + it.col(), it.value());
+    K.setFromTriplets(t.begin(), t.end());
+    K += Eigen::SparseMatrix<double>(B.transpose() * c.K * B);
+    Eigen::VectorXd f(ns + nd);
+    f << S.f, die.rightHandSide();
+    f += B.transpose() * c.f;
+    SparseSolver monolithic;
+    monolithic.factorize(K, Symmetry::General, "monolithic identity test");
+    const Eigen::VectorXd z = monolithic.solve(f);
+    const double ds = (z.head(ns) - sheet.lastSolution()).norm() / sheet.lastSolution().norm();
+    const double dd = (z.tail(nd) - die.trialNodalIncrement()).norm() / die.trialNodalIncrement().norm();
+    EXPECT_LE(ds, 1e-8) << "sheet, increment " << increments;
+    EXPECT_LE(dd, 1e-8) << "die, increment " << increments;
+    worst = std::max({worst, ds, dd});
+
+    std::vector<LimitCandidate> limits;
+    for (const auto* r : {&rs, &rd})
+      for (const auto& l : r->limits) limits.push_back({l.value, l.kind, "participant", l.where});
+    for (const auto& l : contact.limits()) limits.push_back(l);
+    std::map<std::string, double> quantities = rs.quantity_increments;
+    const StepDecision decision = control.decide(limits, state, quantities);
+    ASSERT_GT(decision.r_min, scene.numerics.min_step_fraction) << decision.controlling;
+    contact.commit(decision.r_min);
+    const Summary s = sheet.commit(decision.r_min);
+    die.commit(decision.r_min);
+    const Eigen::VectorXd forces = contact.pointForces(system.pointCount());
+    sheet.setContactForces(forces.head(ms));
+    die.setContactForces(forces.tail(md));
+    state["h"] = s.at("h");
+    ends = decision.ends;
+  }
+  EXPECT_NEAR(state["h"], *scene.end.bulge_height, 1e-9 * *scene.end.bulge_height);
+  std::printf("  %ld increments to h = %g, largest relative difference partitioned vs monolithic %.1e\n",
+              increments, state["h"], worst);
 }
 
 }  // namespace
