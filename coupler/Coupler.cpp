@@ -123,6 +123,7 @@ long Coupler::run() {
 }
 
 void Coupler::step(RMinimumControl& control, bool& ends) {
+  const auto increment_start = std::chrono::steady_clock::now();
   wire::Envelope begin;
   auto& b = *begin.mutable_begin_increment();
   const double trial = scene_.loading.trial_increment;
@@ -224,10 +225,15 @@ void Coupler::step(RMinimumControl& control, bool& ends) {
   for (auto& peer : peers_) {
     const wire::Envelope e = expect(peer, wire::Envelope::kCommitted, "Committed");
     peer.summary.clear();
+    double busy = 0;  // the participant's own work in this increment [s]
     for (const auto& [name, value] : e.committed().summary()) {
       if (name.rfind("time.", 0) == 0) {
-        if (name == "time.transport_s") peer.phases["transport"] = value;  // cumulative
-        else peer.phases[name.substr(5, name.size() - 7)] += value;
+        if (name == "time.transport_s") {
+          peer.phases["transport"] = value;  // cumulative
+        } else {
+          peer.phases[name.substr(5, name.size() - 7)] += value;
+          busy += value;
+        }
       } else {
         peer.summary[name] = value;
         if (name == "residual_norm") {  // the largest of the participants', and each one's
@@ -238,7 +244,9 @@ void Coupler::step(RMinimumControl& control, bool& ends) {
         }
       }
     }
+    merged_["seconds." + peer.role] = busy;
   }
+  merged_["seconds.increment"] = since(increment_start);
   if (contact_)
     for (const auto& [name, value] : contact_->summary()) merged_[name] = value;
   if (!decision.output_tags.empty()) {

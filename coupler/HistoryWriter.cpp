@@ -10,7 +10,8 @@ const char* const kQuantities[] = {"stroke", "pressure", "h", "piston_force", "p
 const char* const kChecks[] = {"residual_norm.sheet", "residual_norm.die", "contact_force_z",
                                "contact.max_penetration", "contact.active", "contact.chatter",
                                "sheet_volume_change", "die_volume_change", "die_mean_pressure",
-                               "die_min_jacobian"};
+                               "die_min_jacobian", "seconds.increment", "seconds.sheet",
+                               "seconds.die"};
 }
 
 HistoryWriter::HistoryWriter(const std::string& path) : file_(path), path_(path) {

@@ -40,7 +40,8 @@ class FlexdieRun(unittest.TestCase):
                           "residual_norm.sheet", "residual_norm.die", "contact_force_z",
                           "contact.max_penetration", "contact.active", "contact.chatter",
                           "sheet_volume_change", "die_volume_change", "die_mean_pressure",
-                          "die_min_jacobian"])
+                          "die_min_jacobian", "seconds.increment", "seconds.sheet",
+                          "seconds.die"])
         self.assertEqual(history[0]["h"], "")  # the stand-in has no bulge height
         record = json.load(open(os.path.join(out, "run.json")))
         self.assertTrue(record["completed"])
