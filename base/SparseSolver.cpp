@@ -45,8 +45,8 @@ void SparseSolver::factorize(const Eigen::SparseMatrix<double>& input, Symmetry 
   matrix = input;
   matrix.makeCompressed();
   const bool reuse = size_ == matrix.rows() && symmetry_ == symmetry && backend_->samePattern(matrix) &&
-                     (symmetry == Symmetry::SymmetricPositiveDefinite ? backend_->cholmod.has_value()
-                                                                     : backend_->umfpack.has_value());
+                     (symmetry == Symmetry::General ? backend_->umfpack.has_value()
+                                                    : backend_->cholmod.has_value());
   size_ = matrix.rows();
   symmetry_ = symmetry;
   context_ = context;
@@ -57,21 +57,28 @@ void SparseSolver::factorize(const Eigen::SparseMatrix<double>& input, Symmetry 
     backend_->inner.clear();
   }
   if (size_ == 0) return;
-  if (symmetry == Symmetry::SymmetricPositiveDefinite) {
+  if (symmetry != Symmetry::General) {
     if (!reuse) {
       auto& llt = backend_->cholmod.emplace();
       llt.cholmod().print = 0;  // failures are reported below, not printed by CHOLMOD
-      llt.setMode(size_ <= 4000 ? Eigen::CholmodSimplicialLLt : Eigen::CholmodSupernodalLLt);
+      llt.setMode(symmetry == Symmetry::SymmetricIndefinite ? Eigen::CholmodLDLt
+                  : size_ <= 4000                           ? Eigen::CholmodSimplicialLLt
+                                                            : Eigen::CholmodSupernodalLLt);
       llt.analyzePattern(matrix);
       backend_->remember(matrix);
     }
     backend_->cholmod->factorize(matrix);
-    if (backend_->cholmod->info() != Eigen::Success || backend_->cholmod->cholmod().status != CHOLMOD_OK)
+    if (backend_->cholmod->info() != Eigen::Success ||
+        (symmetry == Symmetry::SymmetricPositiveDefinite && backend_->cholmod->cholmod().status != CHOLMOD_OK))
       throw NumericalBreakdown("CHOLMOD factorisation failed (matrix not positive definite) for " +
                                context + " (" + std::to_string(size_) + " unknowns)");
   } else {
     if (!reuse) {
-      backend_->umfpack.emplace().analyzePattern(matrix);
+      backend_->umfpack.emplace();
+      // No iterative refinement in the solves: they serve many right-hand sides (the die's
+      // interface columns), and the factorisation is accurate enough (checked by the callers).
+      backend_->umfpack->umfpackControl()(UMFPACK_IRSTEP) = 0;
+      backend_->umfpack->analyzePattern(matrix);
       backend_->remember(matrix);
     }
     backend_->umfpack->factorize(matrix);
@@ -96,7 +103,7 @@ Eigen::VectorXd SparseSolver::solve(const Eigen::VectorXd& rhs) const {
 }
 
 const char* SparseSolver::backendName() const {
-  return symmetry_ == Symmetry::SymmetricPositiveDefinite ? "CHOLMOD" : "UMFPACK";
+  return symmetry_ == Symmetry::General ? "UMFPACK" : "CHOLMOD";
 }
 
 bool isSymmetric(const Eigen::SparseMatrix<double>& matrix, double tolerance) {

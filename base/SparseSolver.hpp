@@ -1,5 +1,8 @@
 // Sparse direct solver behind two calls, factorize and solve.
 //  - Symmetry::SymmetricPositiveDefinite: CHOLMOD supernodal Cholesky (via Eigen's CholmodSupport).
+//  - Symmetry::SymmetricIndefinite: CHOLMOD simplicial LDL^T without pivoting (a symmetric
+//    matrix with a few negative eigenvalues, e.g. a stressed die's tangent); the caller checks
+//    the solve's residual and falls back to General if a tiny pivot spoiled it.
 //  - Symmetry::General: UMFPACK LU (via Eigen's UmfPackSupport).
 // A factorisation that fails (matrix not positive definite, or singular) throws NumericalBreakdown
 // with the caller's context; a solve that produces a non-finite entry does too.
@@ -12,7 +15,7 @@
 
 namespace flexdie {
 
-enum class Symmetry { SymmetricPositiveDefinite, General };
+enum class Symmetry { SymmetricPositiveDefinite, SymmetricIndefinite, General };
 
 class SparseSolver {
  public:

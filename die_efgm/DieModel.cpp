@@ -98,6 +98,19 @@ CondensedSystem DieModel::condense(const IncrementLoad& load) {
        outOfBalance() / std::clamp(last_r_min_, 0.02, 1.0);
   Y_ = solver_.solve(Eigen::MatrixXd(Gm_.transpose()));
   u0_ = solver_.solve(f_);
+  // LDL^T has no pivoting: if a tiny pivot spoiled the solves (normwise backward error
+  // |K y - b| / (|K| |y| + |b|) above 1e-12), factorise with LU instead.
+  if (solver_.symmetry() == Symmetry::SymmetricIndefinite) {
+    const double k = K_.norm();
+    const Eigen::MatrixXd B = Gm_.transpose();
+    const double eY = (K_ * Y_ - B).norm() / (k * Y_.norm() + B.norm());
+    const double eu = (K_ * u0_ - f_).norm() / (k * u0_.norm() + f_.norm() + 1e-300);
+    if (!(eY <= 1e-12) || !(eu <= 1e-12)) {
+      solver_.factorize(K_, Symmetry::General, context + " (indefinite, LU)");
+      Y_ = solver_.solve(Eigen::MatrixXd(Gm_.transpose()));
+      u0_ = solver_.solve(f_);
+    }
+  }
   Eigen::MatrixXd C = Gm_ * Y_;
   C = 0.5 * (C + C.transpose()).eval();
   const Eigen::FullPivLU<Eigen::MatrixXd> lu(C);
@@ -121,20 +134,21 @@ CondensedSystem DieModel::condense(const IncrementLoad& load) {
 // CHOLMOD while K is positive definite. Under a large compressive (hydrostatic) stress the die's
 // own tangent, whose top face is free until the coupler adds the contact stiffness, has the
 // physical negative stiffness -p |skew grad u|^2 of the rotational modes and may be indefinite;
-// the condensation stays exact with an LU factorisation of the same K (UMFPACK), and the coupled
-// system S + Kc is positive definite whenever the monolithic one is.
-// Once indefinite, the tangent usually stays so (the die's pressure only grows): LU first then,
-// retrying Cholesky every 50 increments, instead of a failed Cholesky in every increment.
+// the condensation stays exact with a symmetric indefinite LDL^T of the same K (CHOLMOD, no
+// pivoting, its solves checked in condense() with LU as the fallback), and the coupled system
+// S + Kc is positive definite whenever the monolithic one is. Once indefinite, the tangent
+// usually stays so (the pressure only grows): LDL^T first then, Cholesky retried every 50
+// increments. (Scene B: 150-300 ms per increment with UMFPACK, 35-85 ms with LDL^T.)
 void DieModel::factorize(const std::string& context) {
   if (indefinite_tangent_ && increment_ % 50 != 0) {
-    solver_.factorize(K_, Symmetry::General, context + " (indefinite, LU)");
+    solver_.factorize(K_, Symmetry::SymmetricIndefinite, context + " (indefinite, LDL^T)");
     return;
   }
   try {
     solver_.factorize(K_, Symmetry::SymmetricPositiveDefinite, context);
     indefinite_tangent_ = false;
   } catch (const NumericalBreakdown&) {
-    solver_.factorize(K_, Symmetry::General, context + " (indefinite, LU)");
+    solver_.factorize(K_, Symmetry::SymmetricIndefinite, context + " (indefinite, LDL^T)");
     indefinite_tangent_ = true;
   }
 }

@@ -54,6 +54,19 @@ TEST(SparseSolver, IndefiniteMatrixIsABreakdownNotAWrongAnswer) {
                NumericalBreakdown);
 }
 
+// The same indefinite matrix through LDL^T (no pivoting; its pivots here are far from zero):
+// the manufactured solution to round-off, and several right-hand sides at once.
+TEST(SparseSolver, SymmetricIndefiniteLdltSolvesAnIndefiniteSystem) {
+  auto k = laplacian(10);
+  k.coeffRef(4, 4) = -5.0;
+  const Eigen::MatrixXd x_ref = Eigen::MatrixXd::Random(10, 3);
+  SparseSolver solver;
+  solver.factorize(k, Symmetry::SymmetricIndefinite, "indefinite");
+  EXPECT_STREQ(solver.backendName(), "CHOLMOD");
+  const Eigen::MatrixXd x = solver.solve(Eigen::MatrixXd(k * x_ref));
+  EXPECT_LT((x - x_ref).norm() / x_ref.norm(), 1e-12);
+}
+
 TEST(SparseSolver, SingularMatrixIsABreakdown) {
   Eigen::SparseMatrix<double> k(3, 3);
   k.insert(0, 0) = 1.0;
