@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -58,12 +59,20 @@ TEST(CoupledRunIdentity, ThreeProcessesEqualTheInProcessRunOnCoarseSceneA) {
   const SceneParameters scene = loadScene(kScene);
   SheetModel sheet(scene);
   DieModel die(scene);
+  const auto t0 = std::chrono::steady_clock::now();
   const long increments = runInProcess(scene, {{"sheet", &sheet}, {"die", &die}},
                                        InProcessTransport::Memory, (base / "inprocess").string());
+  const auto t1 = std::chrono::steady_clock::now();
   const std::string command = std::string(FLEXDIE_BINARY_DIR) + "/bin/flexdie-coupler --scene " +
                               kScene + " --launch --output " + (base / "processes").string() +
                               " > " + (base / "processes.log").string() + " 2>&1";
   ASSERT_EQ(std::system(command.c_str()), 0) << "see " << (base / "processes.log");
+  const auto t2 = std::chrono::steady_clock::now();
+  // Reported, not asserted (timings are benchmarks): the cost of the processes and ZeroMQ.
+  const double in_process = std::chrono::duration<double>(t1 - t0).count(),
+               processes = std::chrono::duration<double>(t2 - t1).count();
+  std::printf("  wall time: in-process %.2f s, three processes %.2f s (%+.0f %%)\n", in_process,
+              processes, 100 * (processes / in_process - 1));
   const std::vector<std::string> columns = {"r_min", "stroke", "h", "piston_force",
                                             "pole_thickness"};
   const auto a = history(base / "inprocess" / "history.csv", columns);
