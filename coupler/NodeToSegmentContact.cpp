@@ -175,7 +175,7 @@ ContactContribution NodeToSegmentContact::contribution(const InterfaceSystem& sy
     Eigen::Matrix2d E = c.beta_n * forceDirection(c) * c.normal.transpose();
     if (c.state == ContactState::Stick) E += c.beta_t * c.tangent * c.tangent.transpose();
     if (c.state == ContactState::Slip && pair_parameters_[c.pair].friction > 0) out.symmetric = false;
-    const Eigen::Vector2d f = -c.beta_n * c.gap * forceDirection(c);
+    const Eigen::Vector2d f = -c.beta_n * c.gap / gapScale() * forceDirection(c);
     // N_c: +1 on the slave, -(1 - xi), -xi on the master's segment ends.
     const std::pair<Eigen::Index, double> nc[3] = {
         {c.slave, 1.0}, {c.master_a, -(1 - c.xi)}, {c.master_b, -c.xi}};
@@ -212,7 +212,7 @@ int NodeToSegmentContact::evaluate(const Eigen::VectorXd& d) {
     c.dlambda_n = c.dlambda_t = 0;
     if (!active(c)) continue;
     const double mu = pair_parameters_[c.pair].friction;
-    c.dlambda_n = -c.beta_n * (c.dgap_n + c.gap);
+    c.dlambda_n = -c.beta_n * (c.dgap_n + c.gap / gapScale());
     c.dlambda_t = c.state == ContactState::Stick ? -c.beta_t * c.dgap_t
                                                  : -c.slip_sign * mu * (c.lambda_n + c.dlambda_n) - c.lambda_t;
     if (c.flips >= 3) {  // chatter: hold the point in contact for this increment
@@ -281,6 +281,7 @@ std::vector<LimitCandidate> NodeToSegmentContact::limits() const {
 }
 
 void NodeToSegmentContact::commit(double r) {
+  last_r_ = r;
   for (auto& c : points_) {
     if (!active(c)) {
       if (c.candidate && c.gap > 0 && c.gap + r * c.dgap_n <= 1e-9 * std::max(c.gap, length_scale_))

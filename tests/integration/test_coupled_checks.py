@@ -116,9 +116,10 @@ class CoarseSceneB(CoupledChecks, unittest.TestCase):
     bulk = 2000.0
 
     # Known gap: a sheet point that touches the ring's entry fillet (radius 3) and slides on it
-    # leaves an out-of-balance force of up to 47 % of the external force in the next increment
-    # (decaying over ~25 increments): the contact linearisation has no curvature term for the
-    # arc, and the penalty is stiff. When this passes, drop the decorator.
+    # leaves an out-of-balance force of up to 24 % of the external force in the next increment
+    # (decaying over ~25 increments; 60 % before the gap term was scaled like the residuals).
+    # Not the arc's curvature nor an unloading point (both tried); cause open. When this passes,
+    # drop the decorator.
     @unittest.expectedFailure
     def test_equilibrium_drift_stays_below_one_percent_from_h_4(self):
         self.assertEqual(self.drift_violations(4.0), [])
