@@ -41,6 +41,7 @@
 #include <string>
 #include <vector>
 
+#include "base/ResidualForceCorrection.hpp"
 #include "base/SceneParameters.hpp"
 #include "coupler/InterfaceSystem.hpp"
 #include "coupler/RMinimumControl.hpp"
@@ -117,9 +118,9 @@ class NodeToSegmentContact {
   double length_scale_;
   bool set_up_ = false;
   double last_r_ = 1;  // the last committed r_min
-  // The gap term is a correction, like the participants' out-of-balance forces: divided by the
-  // last r_min clamped to [0.02, 1], so that a step of about that size closes all of the gap.
-  double gapScale() const { return std::clamp(last_r_, 0.02, 1.0); }
+  // The gap term is a correction like the participants' out-of-balance forces
+  // (base/ResidualForceCorrection.hpp).
+  double gapScale() const { return correctionStepEstimate(last_r_); }
   ContactStatistics statistics_;
 };
 

@@ -415,15 +415,11 @@ void AxisymmetricEfgBody::advanceCell(const Cell& cell, const Eigen::VectorXd& d
     Eigen::Matrix3d e = deps[q];
     if (meshfree_.volumetric_projection)
       e += (theta - e.trace()) / 3.0 * Eigen::Matrix3d::Identity();
-    mean += vq[q] / mid_volume * e;
-    const double largest = cell_mean ? 0.0 : voigt::largestPrincipal(e);
-    if (largest > measure.largest) {
+    if (cell_mean) {
+      mean += vq[q] / mid_volume * e;
+    } else if (const double largest = voigt::largestPrincipal(e); largest > measure.largest) {
       measure.largest = largest;
       measure.point = index;
-    }
-    if (cell_mean && q + 1 == nq && voigt::largestPrincipal(mean) > measure.largest) {
-      measure.largest = voigt::largestPrincipal(mean);
-      measure.point = cell.points[nq / 2];  // the cell's central point names it
     }
     if (!out) continue;
     PointState& p = (*out)[index];
@@ -438,6 +434,10 @@ void AxisymmetricEfgBody::advanceCell(const Cell& cell, const Eigen::VectorXd& d
       if (meshfree_.volumetric_projection) F *= std::cbrt(cell_jacobian / F.determinant());
       p.sigma = mooney_rivlin_->cauchyStress(F);
     }
+  }
+  if (cell_mean && voigt::largestPrincipal(mean) > measure.largest) {
+    measure.largest = voigt::largestPrincipal(mean);
+    measure.point = cell.points[nq / 2];  // the cell's central point names it
   }
 }
 

@@ -110,7 +110,7 @@ class AxisymmetricEfgBody {
   // Dead traction t (reference configuration) on one side [N], full 360 degrees.
   Eigen::VectorXd sideTraction(DomainSide side, const Eigen::Vector2d& traction) const;
 
-  // Largest principal strain increment over the integration points, or (cell_mean) over the
+  // Largest principal strain increment (magnitude) over the integration points, or (cell_mean) over the
   // background cells' volume-mean strain increments.
   StrainIncrementMeasure measureIncrement(const Eigen::VectorXd& du, bool cell_mean = false) const;
   // Advance the state by the nodal increment du: u += du, F, stress, equivalent strain.
@@ -139,8 +139,8 @@ class AxisymmetricEfgBody {
                              Eigen::MatrixXd& Kcell) const;
   Eigen::Matrix4d materialTangent(const MaterialPoint& point, double cell_jacobian) const;
   void scatterAdd(const std::vector<int>& dofs, const Eigen::MatrixXd& block);
-  void advanceCell(const Cell& cell, const Eigen::VectorXd& du, std::vector<PointState>* out, bool cell_mean,
-                   StrainIncrementMeasure& measure) const;
+  void advanceCell(const Cell& cell, const Eigen::VectorXd& du, std::vector<PointState>* out,
+                   bool cell_mean, StrainIncrementMeasure& measure) const;
   double cellJacobian(const Cell& cell) const;
   double weightOf(const Eigen::Vector2d& X, DomainSide side) const;
 

@@ -1,5 +1,6 @@
 #include "die_efgm/DieModel.hpp"
 
+#include "base/ResidualForceCorrection.hpp"
 #include "base/VtkPolyData.hpp"
 
 #include <chrono>
@@ -33,6 +34,17 @@ const DieParameters& dieOf(const SceneParameters& scene) {
   return die;
 }
 
+// V = integral of 2 pi r dA = closed integral of pi r^2 dz along the boundary, counterclockwise
+// in (r, z) (Green), exact on the polygon through the points.
+double polygonVolume(const std::vector<Eigen::Vector2d>& ring) {
+  double v = 0;
+  for (size_t i = 0; i < ring.size(); ++i) {
+    const Eigen::Vector2d &a = ring[i], &b = ring[(i + 1) % ring.size()];
+    v += (b(1) - a(1)) * (a(0) * a(0) + a(0) * b(0) + b(0) * b(0));
+  }
+  return std::numbers::pi * v / 3;
+}
+
 }  // namespace
 
 DieModel::DieModel(const SceneParameters& scene)
@@ -55,6 +67,7 @@ DieModel::DieModel(const SceneParameters& scene)
   Gm_ = body_->displacementMap(top_shapes_);
   lambda_ = Eigen::VectorXd::Zero(Gm_.rows());
   internal_force_ = body_->internalForce();
+  setUpBoundaryRing();
 }
 
 DieModel::~DieModel() = default;
@@ -92,22 +105,22 @@ CondensedSystem DieModel::condense(const IncrementLoad& load) {
   std::vector<double> target_increments(3, 0.0);  // axis, wall, piston (at most)
   if (piston_ >= 0) target_increments[piston_] = stroke_increment_;
   // The trial: the stroke's rate term plus the out-of-balance force of the committed state
-  // (residual-force correction), divided by the last committed r_min clamped to [0.02, 1] as the
-  // sheet does: the coupler scales the whole trial by r_min, so about all of it is removed.
+  // (residual-force correction), divided by the last committed r_min as the sheet's
+  // (base/ResidualForceCorrection.hpp).
   f_ = body_->penaltyForce(target_increments) - body_->penaltyForce({}) +
-       outOfBalance() / std::clamp(last_r_min_, 0.02, 1.0);
-  Y_ = solver_.solve(Eigen::MatrixXd(Gm_.transpose()));
+       outOfBalance() / correctionStepEstimate(last_r_min_);
+  const Eigen::MatrixXd GmT = Gm_.transpose();
+  Y_ = solver_.solve(GmT);
   u0_ = solver_.solve(f_);
   // LDL^T has no pivoting: if a tiny pivot spoiled the solves (normwise backward error
   // |K y - b| / (|K| |y| + |b|) above 1e-12), factorise with LU instead.
   if (solver_.symmetry() == Symmetry::SymmetricIndefinite) {
     const double k = K_.norm();
-    const Eigen::MatrixXd B = Gm_.transpose();
-    const double eY = (K_ * Y_ - B).norm() / (k * Y_.norm() + B.norm());
+    const double eY = (K_ * Y_ - GmT).norm() / (k * Y_.norm() + GmT.norm());
     const double eu = (K_ * u0_ - f_).norm() / (k * u0_.norm() + f_.norm() + 1e-300);
     if (!(eY <= 1e-12) || !(eu <= 1e-12)) {
       solver_.factorize(K_, Symmetry::General, context + " (indefinite, LU)");
-      Y_ = solver_.solve(Eigen::MatrixXd(Gm_.transpose()));
+      Y_ = solver_.solve(GmT);
       u0_ = solver_.solve(f_);
     }
   }
@@ -211,39 +224,36 @@ double DieModel::pistonForce() const {
   return piston_ >= 0 ? body_->penaltyReaction(piston_) : 0.0;
 }
 
-// V = integral of 2 pi r dA = closed integral of pi r^2 dz along the boundary, counterclockwise
-// in (r, z) (Green), exact on the polygon through the boundary points (current positions).
-double DieModel::polygonVolume(bool current) const {
+// The boundary nodes counterclockwise (bottom, outer wall, top, axis) with their shape values,
+// once: the volume is then one sum per summary.
+void DieModel::setUpBoundaryRing() {
   const NodeCloud& cloud = body_->cloud();
-  std::vector<Eigen::Vector2d> ring;
   auto add = [&](DomainSide side, bool reverse) {
     std::vector<int> nodes = cloud.sideNodes(side);
+    const int axis = (side == DomainSide::Bottom || side == DomainSide::Top) ? 0 : 1;
     std::sort(nodes.begin(), nodes.end(), [&](int a, int b) {
-      const int axis = (side == DomainSide::Bottom || side == DomainSide::Top) ? 0 : 1;
       return cloud.position(a)(axis) < cloud.position(b)(axis);
     });
     if (reverse) std::reverse(nodes.begin(), nodes.end());
     for (int n : nodes) {
-      const Eigen::Vector2d X = cloud.position(n);
-      ring.push_back(current ? Eigen::Vector2d(X + body_->displacementAt(body_->shapeFunctions().evaluate(
-                                                       X, false, "die boundary point")))
-                             : X);
+      boundary_reference_.push_back(cloud.position(n));
+      boundary_shapes_.push_back(
+          body_->shapeFunctions().evaluate(cloud.position(n), false, "die boundary point"));
     }
   };
   add(DomainSide::Bottom, false);
   add(DomainSide::Outer, false);
   add(DomainSide::Top, true);
   add(DomainSide::Inner, true);
-  double v = 0;
-  for (size_t i = 0; i < ring.size(); ++i) {
-    const Eigen::Vector2d &a = ring[i], &b = ring[(i + 1) % ring.size()];
-    v += (b(1) - a(1)) * (a(0) * a(0) + a(0) * b(0) + b(0) * b(0));
-  }
-  return std::numbers::pi * v / 3;
+  boundary_volume0_ = polygonVolume(boundary_reference_);
 }
 
-double DieModel::boundaryVolume() const { return polygonVolume(true); }
-double DieModel::boundaryVolume0() const { return polygonVolume(false); }
+double DieModel::boundaryVolume() const {
+  std::vector<Eigen::Vector2d> ring(boundary_reference_.size());
+  for (size_t i = 0; i < ring.size(); ++i)
+    ring[i] = boundary_reference_[i] + body_->displacementAt(boundary_shapes_[i]);
+  return polygonVolume(ring);
+}
 
 Summary DieModel::summary() const {
   Summary s;
@@ -253,20 +263,19 @@ Summary DieModel::summary() const {
   s["residual_norm"] = internal_force_.norm() > 0 ? outOfBalance().norm() / scale : 0.0;
   s["die_top_force_z"] = -lambda_(Eigen::seq(1, Eigen::last, 2)).sum();
   s["die_strain_increment"] = last_strain_increment_;
-  double min_j = std::numeric_limits<double>::infinity();
-  for (const MaterialPoint& p : body_->points()) min_j = std::min(min_j, p.F.determinant());
-  s["die_min_jacobian"] = min_j;
-  s["die_indefinite_tangent"] = indefinite_tangent_ ? 1.0 : 0.0;
-  // Volume enclosed by the deformed boundary, relative to the initial one, against the
-  // volume-weighted mean pressure -tr(sigma)/3 (the bulk law: dV/V0 ~ -p / K).
-  double pressure = 0, volume = 0;
+  // The smallest det F, and the volume-weighted mean pressure -tr(sigma)/3 to set against the
+  // volume change of the deformed boundary (the bulk law: dV/V0 ~ -p / K).
+  double min_j = std::numeric_limits<double>::infinity(), pressure = 0, volume = 0;
   for (const MaterialPoint& p : body_->points()) {
     const double J = p.F.determinant();
+    min_j = std::min(min_j, J);
     pressure += -p.sigma.trace() / 3 * J * p.weight;
     volume += J * p.weight;
   }
+  s["die_min_jacobian"] = min_j;
+  s["die_indefinite_tangent"] = indefinite_tangent_ ? 1.0 : 0.0;
   s["die_mean_pressure"] = pressure / volume;
-  s["die_volume_change"] = boundaryVolume() / boundaryVolume0() - 1;
+  s["die_volume_change"] = boundaryVolume() / boundary_volume0_ - 1;
   return s;
 }
 

@@ -46,7 +46,7 @@ class DieModel final : public CoupledParticipant {
   double stroke() const { return stroke_; }
   double pistonForce() const;
   double boundaryVolume() const;   // enclosed by the deformed boundary [mm^3]
-  double boundaryVolume0() const;  // initial
+  double boundaryVolume0() const { return boundary_volume0_; }  // initial
   Summary summary() const;
   const Eigen::SparseMatrix<double>& stiffness() const { return K_; }  // K of the last condense
   const Eigen::VectorXd& rightHandSide() const { return f_; }          // f of the last condense
@@ -54,7 +54,7 @@ class DieModel final : public CoupledParticipant {
   const Eigen::VectorXd& trialNodalIncrement() const { return du_; }  // du of the last recover
 
  private:
-  double polygonVolume(bool current) const;
+  void setUpBoundaryRing();
   Eigen::VectorXd outOfBalance() const;
   void factorize(const std::string& context);
 
@@ -64,6 +64,10 @@ class DieModel final : public CoupledParticipant {
   int axis_ = -1, wall_ = -1, piston_ = -1;  // penalty ids
   std::vector<ShapeValues> top_shapes_;
   Eigen::Matrix2Xd top_reference_;
+  // The boundary points counterclockwise in (r, z), for the enclosed volume.
+  std::vector<Eigen::Vector2d> boundary_reference_;
+  std::vector<ShapeValues> boundary_shapes_;
+  double boundary_volume0_ = 0;
   Eigen::SparseMatrix<double> Gm_;
   Eigen::VectorXd lambda_;  // accumulated interface force on the die [N], 2m
   double stroke_ = 0;

@@ -1,5 +1,6 @@
 #include "sheet_fem/SheetModel.hpp"
 
+#include "base/ResidualForceCorrection.hpp"
 #include "base/VtkPolyData.hpp"
 
 #include <chrono>
@@ -152,7 +153,7 @@ void SheetModel::assembleTrial(const IncrementLoad& load, Eigen::SparseMatrix<do
   // committed r_min (clamped) so that about all of it is removed in this increment. (The sheet's
   // own r2/r3 predicted it badly in coupled runs, where the die sets the step: scene A's sheet
   // residual 1-2 % instead of 0.5 %.)
-  const double amplification = 1.0 / std::clamp(expected_step_fraction_, 0.02, 1.0);
+  const double amplification = 1.0 / correctionStepEstimate(expected_step_fraction_);
   rhs = amplification * (pressure_ * f_hat + interface_force_ - f_int) - K * trial_dq_;
   if (control_ == FollowerPressureControl::Pressure) rhs += load.pressure_increment * f_hat;
 }

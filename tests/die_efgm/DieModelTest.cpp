@@ -156,20 +156,27 @@ TEST(DieModel, SceneBAndHardVariantsRunCleanly) {
   }
 }
 
-// The r2 limit names its kind, the material point and its place, and equals the limit over the
-// largest principal strain increment; the stroke increment is reported.
-TEST(DieModel, StrainIncrementLimit) {
-  DieModel die(sceneA());
+// Scene A's die after condensing and recovering its first trial (stroke 1, a stiff plate on top).
+std::unique_ptr<DieModel> dieWithFirstTrial(Recovery* recovery) {
+  auto die = std::make_unique<DieModel>(sceneA());
   IncrementLoad load;
   load.increment = 1;
   load.stroke_increment = 1.0;
-  const CondensedSystem system = die.condense(load);
-  const Recovery recovery = die.recover(plateAnswer(system, 1e3));
+  const CondensedSystem system = die->condense(load);
+  *recovery = die->recover(plateAnswer(system, 1e3));
+  return die;
+}
+
+// The r2 limit names its kind, the material point and its place, and equals the limit over the
+// largest principal strain increment; the stroke increment is reported.
+TEST(DieModel, StrainIncrementLimit) {
+  Recovery recovery;
+  const auto die = dieWithFirstTrial(&recovery);
   ASSERT_EQ(recovery.limits.size(), 1u);
   const StepLimit& r2 = recovery.limits[0];
   EXPECT_EQ(r2.kind, "r2");
   EXPECT_NE(r2.where.find("die material point"), std::string::npos);
-  EXPECT_NEAR(r2.value, 0.002 / die.body().measureIncrement(die.trialNodalIncrement()).largest,
+  EXPECT_NEAR(r2.value, 0.002 / die->body().measureIncrement(die->trialNodalIncrement()).largest,
               1e-14);
   EXPECT_LT(r2.value, 1.0);
   EXPECT_GE(r2.location(0), 0.0);
@@ -178,17 +185,25 @@ TEST(DieModel, StrainIncrementLimit) {
 }
 
 // The paper's per-element r2 (strain_increment_cell_mean): each background cell's volume-mean
-// strain increment. Its largest principal value is at most the largest over the cell's points
-// (lambda_max is convex), so the cell-mean r2 is never stricter; the same trial as above.
+// strain increment. Reference 1, closed form: for the homogeneous increment u = (a r, b z),
+// which linear MLS reproduces exactly, every point and every cell mean has the principal values
+// of sym(dF (I + dF/2)^-1) with dF = diag(a, b, a), i.e. d / (1 + d/2) for d = a, b, a; the
+// measure is the largest magnitude, |b| / (1 + b/2) for b = -2e-3, so both measures equal it to
+// round-off. Reference 2, an inequality: the largest |eigenvalue| is a norm, hence convex, so on
+// the first trial of scene A (inhomogeneous) the cell mean is at most the point maximum.
 TEST(DieModel, CellMeanStrainIncrementIsNeverLargerThanThePointMaximum) {
-  DieModel die(sceneA());
-  IncrementLoad load;
-  load.increment = 1;
-  load.stroke_increment = 1.0;
-  const CondensedSystem system = die.condense(load);
-  die.recover(plateAnswer(system, 1e3));
-  const double point = die.body().measureIncrement(die.trialNodalIncrement(), false).largest;
-  const double cell = die.body().measureIncrement(die.trialNodalIncrement(), true).largest;
+  Recovery recovery;
+  const auto die = dieWithFirstTrial(&recovery);
+  const AxisymmetricEfgBody& body = die->body();
+  const double a = 1e-3, b = -2e-3;
+  Eigen::VectorXd homogeneous(body.dofCount());
+  for (int n = 0; n < body.cloud().size(); ++n)
+    homogeneous.segment<2>(2 * n) = Eigen::Vector2d(a, b).cwiseProduct(body.cloud().position(n));
+  const double expected = std::abs(b) / (1 + b / 2);
+  EXPECT_NEAR(body.measureIncrement(homogeneous, false).largest, expected, 1e-12);
+  EXPECT_NEAR(body.measureIncrement(homogeneous, true).largest, expected, 1e-12);
+  const double point = body.measureIncrement(die->trialNodalIncrement(), false).largest;
+  const double cell = body.measureIncrement(die->trialNodalIncrement(), true).largest;
   EXPECT_GT(cell, 0.0);
   EXPECT_LE(cell, point * (1 + 1e-12));
   std::printf("  largest principal strain increment: point %.4e, cell mean %.4e\n", point, cell);
