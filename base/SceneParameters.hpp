@@ -201,6 +201,7 @@ struct NumericsParameters {
   double normal_penalty_factor = 300;    // beta_n relative to the condensed stiffness scale
   double tangential_penalty_factor = 300; // beta_t relative likewise
   double min_step_fraction = 1e-6;       // r_min below this after a state switch: error
+  double max_penetration_fraction = 0.01; // contact penetration above this x the sheet's t0: error
   double handshake_timeout_s = 30;       // waiting for participants to connect [s]
   double reply_timeout_s = 0;            // waiting for one reply; 0 = wait while the peer lives
 };
@@ -209,6 +210,7 @@ struct OutputParameters {
   std::string folder;        // default "out/<scene name>"
   bool vtk = false;
   bool plots = false;
+  bool coupling_study = false;  // condition estimate of the interface matrix in history.csv
 };
 
 // A participant process: which body it runs and, optionally, the executable to launch for it

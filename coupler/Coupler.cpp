@@ -162,13 +162,14 @@ void Coupler::step(RMinimumControl& control, bool& ends) {
       c.f += cc.f;
       c.symmetric = c.symmetric && cc.symmetric;
     }
-    solution = system.solve(c, "increment " + std::to_string(increment_));
+    solution = system.solve(c, "increment " + std::to_string(increment_), scene_.output.coupling_study);
     if (!contact_ || contact_->evaluate(solution.point_displacements) == 0) break;
     if (pass >= 100)
       throw NumericalBreakdown("increment " + std::to_string(increment_) +
                                ": contact states did not settle after 100 re-solves");
   }
-  interface_solve_s_ += since(solve_start);
+  const double solve_s = since(solve_start);
+  interface_solve_s_ += solve_s;
 
   for (std::size_t i = 0; i < peers_.size(); ++i) {
     wire::Envelope answer;
@@ -189,16 +190,9 @@ void Coupler::step(RMinimumControl& control, bool& ends) {
     for (const auto& l : contact_->limits()) limits.push_back(l);
   StepDecision decision = control.decide(limits, merged_, increments);
   if (decision.r_min < scene_.numerics.min_step_fraction) {
-    // The state the run stopped in, for the diagnosis (e.g. a die crushed in a corner: its
-    // smallest det F far below 1 while the mean pressure is a few MPa).
-    std::string state;
-    for (const char* key : {"h", "stroke", "die_min_jacobian", "die_mean_pressure", "residual_norm",
-                            "contact.max_penetration"})
-      if (const auto it = merged_.find(key); it != merged_.end())
-        state += std::string(state.empty() ? "" : ", ") + key + " = " + std::to_string(it->second);
     throw NumericalBreakdown("increment " + std::to_string(increment_) + ": r_min = " +
                              std::to_string(decision.r_min) + " below min_step_fraction, set by " +
-                             decision.controlling + "; last committed state: " + state);
+                             decision.controlling + "; last committed state: " + committedState());
   }
   ends = decision.ends || (scene_.end.increments && increment_ >= *scene_.end.increments);
   if (ends) decision.output_tags.push_back("final");
@@ -247,6 +241,18 @@ void Coupler::step(RMinimumControl& control, bool& ends) {
     merged_["seconds." + peer.role] = busy;
   }
   merged_["seconds.increment"] = since(increment_start);
+  merged_["seconds.interface_solve"] = solve_s;
+  merged_["interface.unknowns"] = double(system.dofCount());
+  if (scene_.output.coupling_study) merged_["interface.condition"] = solution.condition;
+  double bytes = 0, waiting = 0;
+  for (const auto& peer : peers_) {
+    bytes += double(peer.channel->bytesSent() + peer.channel->bytesReceived());
+    waiting += peer.channel->secondsWaiting();
+  }
+  merged_["bytes.increment"] = bytes - bytes_moved_;
+  merged_["seconds.coupler_waiting"] = waiting - seconds_waited_;
+  bytes_moved_ = bytes;
+  seconds_waited_ = waiting;
   if (contact_)
     for (const auto& [name, value] : contact_->summary()) merged_[name] = value;
   if (!decision.output_tags.empty()) {
@@ -259,6 +265,33 @@ void Coupler::step(RMinimumControl& control, bool& ends) {
   ++controlling_counts_[decision.controlling_kind];
   history_->write(increment_, merged_, decision.r_min, decision.controlling);
   progress(decision, ends);
+  checkPenetration();
+}
+
+std::string Coupler::committedState() const {
+  // The state the run stopped in, for the diagnosis (e.g. a die crushed in a corner: its
+  // smallest det F far below 1 while the mean pressure is a few MPa).
+  std::string state;
+  for (const char* key : {"h", "stroke", "die_min_jacobian", "die_mean_pressure", "residual_norm",
+                          "contact.max_penetration"})
+    if (const auto it = merged_.find(key); it != merged_.end())
+      state += std::string(state.empty() ? "" : ", ") + key + " = " + std::to_string(it->second);
+  return state;
+}
+
+void Coupler::checkPenetration() const {
+  // A penalty contact that lets the bodies overlap by more than a fraction of the sheet's
+  // thickness gives a wrong answer, not a less accurate one: stop (the row is in history.csv).
+  const auto it = merged_.find("contact.max_penetration");
+  if (!scene_.sheet || it == merged_.end()) return;
+  const double bound = scene_.numerics.max_penetration_fraction * scene_.sheet->thickness;
+  if (it->second <= bound) return;
+  throw NumericalBreakdown("increment " + std::to_string(increment_) + ": contact penetration " +
+                           std::to_string(it->second) + " mm exceeds numerics.max_penetration_fraction = " +
+                           std::to_string(scene_.numerics.max_penetration_fraction) +
+                           " of the sheet's t0 (" + std::to_string(bound) +
+                           " mm): the penalty no longer holds the contact (raise numerics.normal_penalty_factor, "
+                           "or the step limits); last committed state: " + committedState());
 }
 
 void Coupler::progress(const StepDecision& decision, bool final) {

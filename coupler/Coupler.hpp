@@ -65,6 +65,8 @@ class Coupler {
   wire::Envelope expect(Peer& peer, int body, const char* what);
   void step(RMinimumControl& control, bool& ends);
   void progress(const StepDecision& decision, bool final);
+  std::string committedState() const;  // h, stroke, die J and pressure, residual, penetration
+  void checkPenetration() const;       // NumericalBreakdown beyond max_penetration_fraction t0
 
   SceneParameters scene_;
   CouplerOptions options_;
@@ -76,6 +78,8 @@ class Coupler {
   std::map<std::string, double> merged_;
   std::map<std::string, long> controlling_counts_;
   double interface_solve_s_ = 0;
+  double bytes_moved_ = 0;     // bytes sent + received over all channels so far
+  double seconds_waited_ = 0;  // time spent waiting for messages so far [s]
   double last_progress_s_ = -1e9;  // when the last progress line was printed (not a terminal)
   long increment_ = 0;
   std::chrono::steady_clock::time_point start_;

@@ -11,7 +11,13 @@ const char* const kChecks[] = {"residual_norm.sheet", "residual_norm.die", "cont
                                "contact.max_penetration", "contact.active", "contact.chatter",
                                "sheet_volume_change", "die_volume_change", "die_mean_pressure",
                                "die_min_jacobian", "seconds.increment", "seconds.sheet",
-                               "seconds.die"};
+                               "seconds.die",
+                               // The coupling itself: contact states and re-solves, the interface
+                               // system's size and 1-norm condition (output.coupling_study), the
+                               // bytes the coupler moved and its time solving and waiting.
+                               "contact.slipping", "contact.resolves", "interface.unknowns",
+                               "interface.condition", "bytes.increment", "seconds.interface_solve",
+                               "seconds.coupler_waiting"};
 }
 
 HistoryWriter::HistoryWriter(const std::string& path) : file_(path), path_(path) {

@@ -54,7 +54,7 @@ Eigen::VectorXd InterfaceSystem::pointStiffness() const {
 }
 
 InterfaceSolution InterfaceSystem::solve(const ContactContribution& contact,
-                                         const std::string& context) const {
+                                         const std::string& context, bool estimate_condition) const {
   const Eigen::Index n = dofCount(), m2 = 2 * pointCount();
   FLEXDIE_ASSERT(contact.K.rows() == m2 && contact.K.cols() == m2 && contact.f.size() == m2,
                  "contact contribution sized for another point set");
@@ -86,6 +86,10 @@ InterfaceSolution InterfaceSystem::solve(const ContactContribution& contact,
 
   InterfaceSolution out;
   out.backend = solver.backendName();
+  if (estimate_condition) {
+    const Eigen::PartialPivLU<Eigen::MatrixXd> lu{Eigen::MatrixXd(A)};
+    out.condition = 1.0 / lu.rcond();
+  }
   out.point_displacements = G * x;
   for (std::size_t i = 0; i < blocks_.size(); ++i) {
     out.dx.push_back(x.segment(dof_offset_[i], dof_offset_[i + 1] - dof_offset_[i]));

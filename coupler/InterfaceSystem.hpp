@@ -25,6 +25,8 @@ struct InterfaceSolution {
   std::vector<Eigen::VectorXd> point_forces;  // per participant, contact force increments (2 m_i)
   Eigen::VectorXd point_displacements;        // stacked d = G x (2M)
   const char* backend = "";
+  // 1-norm condition estimate of the interface matrix (dense LU, Hager/Higham), when asked.
+  double condition = 0;
 };
 
 class InterfaceSystem {
@@ -47,7 +49,10 @@ class InterfaceSystem {
   // diag(G_i S_i G_i^T) over all points (2M): the stiffness each point component sees [N/mm].
   Eigen::VectorXd pointStiffness() const;
 
-  InterfaceSolution solve(const ContactContribution& contact, const std::string& context) const;
+  // (sum_i S_i + G^T E_c G) dx = sum_i g_i + G^T f_c. With `estimate_condition` the 1-norm
+  // condition of the matrix is estimated too (a dense LU: O(n^3), for the coupling study).
+  InterfaceSolution solve(const ContactContribution& contact, const std::string& context,
+                          bool estimate_condition = false) const;
 
  private:
   std::vector<std::string> roles_;

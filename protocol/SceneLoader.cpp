@@ -333,6 +333,7 @@ void readCoupling(const SceneReader& in, const Node& root, SceneParameters& scen
     scene.output.folder = in.text(o, "folder", scene.output.folder);
     scene.output.vtk = in.flag(o, "vtk", false);
     scene.output.plots = in.flag(o, "plots", false);
+    scene.output.coupling_study = in.flag(o, "coupling_study", false);
   }
   if (in.has(root, "numerics")) {
     const Node n = in.child(root, "numerics");
@@ -340,6 +341,8 @@ void readCoupling(const SceneReader& in, const Node& root, SceneParameters& scen
     num.normal_penalty_factor = in.number(n, "normal_penalty_factor", {1e-3, 1e8}, num.normal_penalty_factor);
     num.tangential_penalty_factor = in.number(n, "tangential_penalty_factor", {1e-3, 1e8}, num.tangential_penalty_factor);
     num.min_step_fraction = in.number(n, "min_step_fraction", {1e-12, 0.1}, num.min_step_fraction);
+    num.max_penetration_fraction =
+        in.number(n, "max_penetration_fraction", {1e-6, 1.0}, num.max_penetration_fraction);
     num.handshake_timeout_s = in.number(n, "handshake_timeout_s", kPositive, num.handshake_timeout_s);
     num.reply_timeout_s = in.number(n, "reply_timeout_s", {0, kInf}, num.reply_timeout_s);
   }

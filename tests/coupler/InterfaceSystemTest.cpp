@@ -111,3 +111,38 @@ TEST(InterfaceSystem, UnknownSurfaceIsAUserErrorListingTheDeclaredOnes) {
   }
   EXPECT_THROW(system.surface("die.top"), UserError);
 }
+
+// The coupling study's condition estimate against the exact 1-norm condition: for
+// S = diag(2, 1000) without contact, ||A||_1 ||A^-1||_1 = 1000 * 0.5 = 500 (Hager's estimate is
+// exact on a diagonal matrix: 1e-12); for a dense random system against the condition computed
+// from the explicit inverse (Hager/Higham is a lower bound, usually within a factor 3: asserted
+// between 1/3 and 1 of it).
+TEST(InterfaceSystem, ConditionEstimateMatchesTheExactOneNormCondition) {
+  CondensedSystem c;
+  c.S = Eigen::Vector2d(2.0, 1000.0).asDiagonal();
+  c.g = Eigen::Vector2d(1.0, 1.0);
+  c.geometry.points = Eigen::Matrix2Xd::Zero(2, 1);
+  c.geometry.G.resize(2, 2);
+  const InterfaceSystem diagonal({"sheet"}, {c});
+  ContactContribution none;
+  none.K.resize(2, 2);
+  none.f = Eigen::VectorXd::Zero(2);
+  EXPECT_EQ(diagonal.solve(none, "test").condition, 0.0);  // not asked for
+  EXPECT_NEAR(diagonal.solve(none, "test", true).condition, 500.0, 500.0 * 1e-12);
+
+  const std::vector<FullSystem> parts{randomParticipant(7, 3, 2, 11), randomParticipant(5, 4, 3, 12)};
+  const InterfaceSystem system({"sheet", "die"}, {condense(parts[0]), condense(parts[1])});
+  const ContactContribution contact = randomContact(2 * 5, false);
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(7, 7);
+  A.topLeftCorner(3, 3) = system.blocks()[0].S;
+  A.bottomRightCorner(4, 4) = system.blocks()[1].S;
+  Eigen::MatrixXd G = Eigen::MatrixXd::Zero(10, 7);
+  G.topLeftCorner(4, 3) = Eigen::MatrixXd(parts[0].G);
+  G.bottomRightCorner(6, 4) = Eigen::MatrixXd(parts[1].G);
+  A += G.transpose() * Eigen::MatrixXd(contact.K) * G;
+  const double exact = A.cwiseAbs().colwise().sum().maxCoeff() *
+                       A.inverse().cwiseAbs().colwise().sum().maxCoeff();
+  const double estimate = system.solve(contact, "test", true).condition;
+  EXPECT_LE(estimate, exact * (1 + 1e-10));
+  EXPECT_GE(estimate, exact / 3);
+}

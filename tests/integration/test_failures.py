@@ -79,7 +79,7 @@ class KilledParticipant(unittest.TestCase):
         self.assertGreaterEqual(kept, 20)
         with open(history) as f:
             last = f.read().splitlines()[-1]
-        self.assertEqual(len(last.split(",")), 22, "the last history row is complete")
+        self.assertEqual(len(last.split(",")), 29, "the last history row is complete")
         print(f"killed {victim}: coupler exited after {elapsed:.2f} s, history kept {kept} rows")
 
     def test_killing_the_cpp_participant_stops_the_run(self):

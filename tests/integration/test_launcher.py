@@ -41,7 +41,9 @@ class FlexdieRun(unittest.TestCase):
                           "contact.max_penetration", "contact.active", "contact.chatter",
                           "sheet_volume_change", "die_volume_change", "die_mean_pressure",
                           "die_min_jacobian", "seconds.increment", "seconds.sheet",
-                          "seconds.die"])
+                          "seconds.die", "contact.slipping", "contact.resolves",
+                          "interface.unknowns", "interface.condition", "bytes.increment",
+                          "seconds.interface_solve", "seconds.coupler_waiting"])
         self.assertEqual(history[0]["h"], "")  # the stand-in has no bulge height
         record = json.load(open(os.path.join(out, "run.json")))
         self.assertTrue(record["completed"])

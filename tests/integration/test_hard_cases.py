@@ -1,0 +1,156 @@
+"""Hard variants H1-H6 of ../shared/SCENES.md (cases/hard/), coarse, through the real three
+processes (speed-against-error issue). Each case file is read with the scene schema and
+coarsened here (die 12 x 10 nodes and 16 sheet elements for scene A variants, 13 x 11 and 26
+for scene B's, to h = 8; H6 keeps its own resolutions: the quarter one runs to h = 8 as it
+is, the 4x one runs 3 increments, ~8 s each). Every variant must reach its h (the outcome
+measured for these coarse versions), and every row of history.csv must be finite with the
+largest contact penetration within 1 % of t0. A run that breaks down instead must exit
+non-zero with a diagnostic naming the increment: the guard test provokes one (a penalty
+1000x too small) and checks the message and that history.csv is kept.
+The full-resolution outcomes are measured by `./flexdie bench --hard` (docs/validation.md).
+"""
+import csv
+import math
+import os
+import subprocess
+import tempfile
+import unittest
+
+from google.protobuf import text_format
+
+import scene_pb2
+
+BIN = os.environ["FLEXDIE_BIN"]
+HARD = os.path.join(os.environ["FLEXDIE_SOURCE"], "cases", "hard")
+
+
+def load(name):
+    scene = scene_pb2.Scene()
+    with open(os.path.join(HARD, name + ".textproto")) as f:
+        text_format.Parse(f.read(), scene)
+    return scene
+
+
+def coarsen(scene, h=8.0):
+    b_like = len(scene.rigid_tool) > 0
+    scene.die.nodes_radial, scene.die.nodes_axial = (13, 11) if b_like else (12, 10)
+    scene.sheet.elements = 26 if b_like else 16
+    return to_height(scene, h)
+
+
+def to_height(scene, h):
+    scene.end.bulge_height = h
+    del scene.report.bulge_heights[:]
+    scene.report.bulge_heights.append(h)
+    scene.output.vtk = scene.output.plots = False
+    return scene
+
+
+def run(scene, folder):
+    path = os.path.join(folder, scene.name + ".textproto")
+    with open(path, "w") as f:
+        f.write(text_format.MessageToString(scene))
+    out = os.path.join(folder, scene.name)
+    proc = subprocess.run([os.path.join(BIN, "flexdie-coupler"), "--scene", path, "--launch",
+                           "--output", out], capture_output=True, text=True, timeout=600)
+    with open(os.path.join(out, "history.csv")) as f:
+        rows = list(csv.DictReader(f))
+    return proc, rows
+
+
+class HardCase:
+    """One variant: `name` of the case file, `prepare` makes its coarse version."""
+    name = None
+
+    def prepare(self, scene):
+        return coarsen(scene)
+
+    @classmethod
+    def setUpClass(cls):
+        cls.folder = tempfile.mkdtemp(prefix="flexdie_hard_")
+        cls.scene = cls.prepare(cls, load(cls.name))
+        cls.proc, cls.rows = run(cls.scene, cls.folder)
+
+    def test_reaches_its_height(self):
+        self.assertEqual(self.proc.returncode, 0, self.proc.stderr[-2000:])
+        if self.scene.end.HasField("bulge_height"):
+            self.assertAlmostEqual(float(self.rows[-1]["h"]), self.scene.end.bulge_height,
+                                   delta=1e-9 * self.scene.end.bulge_height)
+
+    def test_every_number_is_finite(self):
+        for row in self.rows:
+            for key, value in row.items():
+                if key != "limit" and value != "":
+                    self.assertTrue(math.isfinite(float(value)), (row["increment"], key, value))
+
+    def test_penetration_stays_below_one_percent_of_t0(self):
+        worst = max(float(r["contact.max_penetration"]) for r in self.rows)
+        print("%s: %d increments, h = %s, max penetration %.3g %% t0"
+              % (self.name, len(self.rows), self.rows[-1]["h"], 100 * worst / self.scene.sheet.thickness))
+        self.assertLessEqual(worst, 0.01 * self.scene.sheet.thickness)
+
+
+class H1DieNu0499(HardCase, unittest.TestCase):
+    name = "h1_nu0499"
+
+
+class H1DieNu04999(HardCase, unittest.TestCase):
+    name = "h1_nu04999"
+
+
+class H2ThinSheet(HardCase, unittest.TestCase):
+    name = "h2_thin_sheet"
+
+
+class H3Friction05(HardCase, unittest.TestCase):
+    name = "h3_friction05"
+
+
+class H4PerturbedCloud(HardCase, unittest.TestCase):
+    name = "h4_perturbed_cloud"
+
+
+class H5SoftDie(HardCase, unittest.TestCase):
+    name = "h5_soft_die"
+
+
+class H6QuarterResolution(HardCase, unittest.TestCase):
+    name = "h6_quarter_resolution"
+
+    def prepare(self, scene):
+        return to_height(scene, 8.0)
+
+
+class H6FourTimesResolution(HardCase, unittest.TestCase):
+    name = "h6_4x_resolution"
+
+    def prepare(self, scene):
+        scene.ClearField("end")
+        scene.end.increments = 3
+        del scene.report.bulge_heights[:]
+        scene.output.vtk = scene.output.plots = False
+        return scene
+
+    def test_reaches_its_height(self):
+        self.assertEqual(self.proc.returncode, 0, self.proc.stderr[-2000:])
+        self.assertEqual(len(self.rows), 3)
+        self.assertGreater(float(self.rows[-1]["h"]), 0.0)
+
+
+class PenetrationGuard(unittest.TestCase):
+    """A penalty 1000x below the default lets the die sink into the sheet: the run must stop
+    with the diagnostic, naming the increment, not carry on with a wrong answer."""
+
+    def test_a_run_whose_contact_does_not_hold_stops_with_a_diagnostic(self):
+        scene = coarsen(load("h2_thin_sheet"))
+        scene.numerics.normal_penalty_factor = 0.3
+        scene.name = "penetration_guard"
+        proc, rows = run(scene, tempfile.mkdtemp(prefix="flexdie_guard_"))
+        self.assertNotEqual(proc.returncode, 0)
+        self.assertIn("exceeds numerics.max_penetration_fraction", proc.stderr)
+        self.assertRegex(proc.stderr, r"increment %s: contact penetration" % rows[-1]["increment"])
+        self.assertGreater(float(rows[-1]["contact.max_penetration"]), 0.01 * scene.sheet.thickness)
+
+
+if __name__ == "__main__":
+    unittest.main()
