@@ -239,8 +239,9 @@ def write_deck(scene, args, path):
             w("*MATERIAL, NAME=TOOL\n*ELASTIC\n%.10g, 0.3\n" % (10 * mat.young_modulus))
             for _, name, _ in tools:
                 w("*SOLID SECTION, ELSET=%s, MATERIAL=TOOL\n" % name)
-        # Penalty slopes: pressure per overclosure. The die side is soft: 1e3 x its shear
-        # modulus per mm keeps the penetration at the scene's pressures below 0.1 % t0.
+        # Penalty slopes, pressure per overclosure [MPa/mm]: on the die 1e3 x its shear modulus
+        # (A: 6.7e3, B: 1e4; 50 MPa then sinks 0.005 mm, 0.5 % t0); on a tool half the sheet's
+        # E / t0 (B: 1e5; 300 MPa at the fillet sinks 0.003 mm).
         g_die = 2 * (c10 + c01)
         pairs = []
         for pair in scene.contact:
@@ -251,7 +252,7 @@ def write_deck(scene, args, path):
                 tool = next((t for t in tools if t[0] == pair.master), None)
                 if tool is None:
                     fail("contact pair master '%s' is not a rigid tool of the scene" % pair.master)
-                pairs.append(("SSHEETTOP", "S" + tool[1], pair.friction, 1e2 * mat.young_modulus / t0))
+                pairs.append(("SSHEETTOP", "S" + tool[1], pair.friction, 0.5 * mat.young_modulus / t0))
             else:
                 fail("contact pair %s -> %s has no CalculiX equivalent here" % (pair.slave, pair.master))
         for k, (slave, master, mu, slope) in enumerate(pairs):
@@ -359,7 +360,11 @@ def main():
     ap.add_argument("--stroke", type=float, help="final piston stroke (default: dome volume x 1.3)")
     ap.add_argument("--initial-increment", type=float, default=0.002)
     ap.add_argument("--max-increment", type=float, default=0.01)
+    ap.add_argument("--heights", type=float, nargs="*", default=[],
+                    help="profiles at these h too (besides the scene's reported heights)")
     ap.add_argument("--no-run", action="store_true", help="write the deck only")
+    ap.add_argument("--extract-only", action="store_true",
+                    help="do not run CalculiX: extract from the folder's ref.dat of an earlier run")
     ap.add_argument("--ccx", default=shutil.which("ccx") or "ccx")
     args = ap.parse_args()
     if args.through < 4:
@@ -381,19 +386,42 @@ def main():
     if args.no_run:
         return 0
     started = time.time()
-    with open(os.path.join(outdir, "ccx.log"), "w") as log:
-        rc = subprocess.call([args.ccx, "-i", "ref"], cwd=outdir, stdout=log, stderr=subprocess.STDOUT,
-                             env=dict(os.environ, OMP_NUM_THREADS=os.environ.get("OMP_NUM_THREADS", "2")))
-    wall = time.time() - started
+    if args.extract_only:
+        rc, wall = earlier_run(outdir)
+    else:
+        rc, wall = run_ccx(args, outdir)
     results = parse_dat(os.path.join(outdir, "ref.dat"))
     if not results:
         fail("CalculiX produced no converged increment (rc %d, see %s/ccx.log)" % (rc, outdir))
     history, states = extract(scene, mesh, grid, results, outdir)
-    write_outputs(scene, history, states, stroke, outdir, rc, wall)
+    heights = sorted(set(list(scene.report.bulge_heights) + args.heights))
+    write_outputs(scene, history, states, stroke, outdir, rc, wall, heights)
     return 0
 
 
-def write_outputs(scene, history, states, stroke, outdir, rc, wall):
+def run_ccx(args, outdir):
+    started = time.time()
+    with open(os.path.join(outdir, "ccx.log"), "w") as log:
+        rc = subprocess.call([args.ccx, "-i", "ref"], cwd=outdir, stdout=log, stderr=subprocess.STDOUT,
+                             env=dict(os.environ, OMP_NUM_THREADS=os.environ.get("OMP_NUM_THREADS", "2")))
+    wall = time.time() - started
+    with open(os.path.join(outdir, "ccx.run"), "w") as f:
+        f.write("%d %.3f\n" % (rc, wall))
+    return rc, wall
+
+
+def earlier_run(outdir):
+    """(rc, wall) of the earlier run in outdir (ccx.run; from reference.txt or the log if older)."""
+    try:
+        rc, wall = open(os.path.join(outdir, "ccx.run")).read().split()
+        return int(rc), float(wall)
+    except (OSError, ValueError):
+        log = open(os.path.join(outdir, "ccx.log")).read() if os.path.exists(os.path.join(outdir, "ccx.log")) else ""
+        m = re.search(r"^rc (\d+)", log, re.M)
+        return (int(m.group(1)) if m else (0 if "Job finished" in log else 1)), float("nan")
+
+
+def write_outputs(scene, history, states, stroke, outdir, rc, wall, heights):
     target = scene.end.bulge_height or float("inf")
     with open(os.path.join(outdir, "history.csv"), "w", newline="") as f:
         wr = csv.writer(f)
@@ -403,7 +431,7 @@ def write_outputs(scene, history, states, stroke, outdir, rc, wall):
             if h >= target:
                 break
     written = []
-    for H in scene.report.bulge_heights:
+    for H in heights:
         k = next((k for k in range(1, len(history)) if history[k - 1][1] < H <= history[k][1]), None)
         if k is None:
             continue

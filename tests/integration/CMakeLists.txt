@@ -24,3 +24,13 @@ foreach(name failures launcher hydraulic_bulge coupled_checks hard_cases)
   set_tests_properties(integration.${name} PROPERTIES TIMEOUT 300
     ENVIRONMENT "FLEXDIE_BIN=${PROJECT_BINARY_DIR}/bin;FLEXDIE_SOURCE=${PROJECT_SOURCE_DIR};FLEXDIE_BUILD=${PROJECT_BINARY_DIR};PYTHONPATH=${PROJECT_BINARY_DIR}/python")
 endforeach()
+
+# Benchmark (not in CTest): in-process against three processes on a coupled scene.
+if(TARGET benchmark::benchmark)
+  add_executable(bench_coupled_run CoupledRunBenchmark.cpp)
+  target_compile_definitions(bench_coupled_run PRIVATE
+    FLEXDIE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FLEXDIE_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  target_link_libraries(bench_coupled_run PRIVATE flexdie_coupler flexdie_sheet_fem flexdie_die_efgm
+    benchmark::benchmark)
+  add_dependencies(bench_coupled_run flexdie-coupler flexdie-sheet flexdie-die)
+endif()

@@ -1,0 +1,62 @@
+// Benchmark (not a test): the cost of the three processes and ZeroMQ against the same coupled run
+// in one process. Both run the scene given by FLEXDIE_BENCH_SCENE (default: coarse scene A,
+// tests/integration/scenes/coarse_scene_a.textproto) to its end: in-process with in-memory
+// channels, in-process with ZeroMQ inproc://, and flexdie-coupler --launch (three processes over
+// ipc://). Each iteration is a whole run; `./flexdie bench` reads the JSON output.
+#include <benchmark/benchmark.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+
+#include "coupler/InProcessRun.hpp"
+#include "die_efgm/DieModel.hpp"
+#include "protocol/SceneLoader.hpp"
+#include "sheet_fem/SheetModel.hpp"
+
+namespace {
+
+std::string scenePath() {
+  const char* scene = std::getenv("FLEXDIE_BENCH_SCENE");
+  return scene ? scene
+               : std::string(FLEXDIE_SOURCE_DIR) + "/tests/integration/scenes/coarse_scene_a.textproto";
+}
+
+std::string scratch(const char* name) {
+  return (std::filesystem::temp_directory_path() /
+          ("flexdie_bench_" + std::to_string(::getpid()) + "_" + name))
+      .string();
+}
+
+void inProcess(benchmark::State& state, flexdie::InProcessTransport transport) {
+  const flexdie::SceneParameters scene = flexdie::loadScene(scenePath());
+  long increments = 0;
+  for (auto _ : state) {
+    flexdie::SheetModel sheet(scene);
+    flexdie::DieModel die(scene);
+    increments = flexdie::runInProcess(scene, {{"sheet", &sheet}, {"die", &die}}, transport,
+                                       scratch("inprocess"));
+  }
+  state.counters["increments"] = double(increments);
+}
+
+void BM_InProcessMemory(benchmark::State& state) { inProcess(state, flexdie::InProcessTransport::Memory); }
+void BM_InProcessZmqInproc(benchmark::State& state) {
+  inProcess(state, flexdie::InProcessTransport::ZmqInproc);
+}
+
+void BM_ThreeProcesses(benchmark::State& state) {
+  const std::string command = std::string(FLEXDIE_BINARY_DIR) + "/bin/flexdie-coupler --scene " +
+                              scenePath() + " --launch --output " + scratch("processes") +
+                              " > /dev/null 2>&1";
+  for (auto _ : state)
+    if (std::system(command.c_str()) != 0) state.SkipWithError("flexdie-coupler failed");
+}
+
+}  // namespace
+
+BENCHMARK(BM_InProcessMemory)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
+BENCHMARK(BM_InProcessZmqInproc)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
+BENCHMARK(BM_ThreeProcesses)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
+BENCHMARK_MAIN();
