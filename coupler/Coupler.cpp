@@ -192,7 +192,8 @@ void Coupler::step(RMinimumControl& control, bool& ends) {
   if (decision.r_min < scene_.numerics.min_step_fraction) {
     throw NumericalBreakdown("increment " + std::to_string(increment_) + ": r_min = " +
                              std::to_string(decision.r_min) + " below min_step_fraction, set by " +
-                             decision.controlling + "; last committed state: " + committedState());
+                             decision.controlling + likelyCause() + "; last committed state: " +
+                             committedState());
   }
   ends = decision.ends || (scene_.end.increments && increment_ >= *scene_.end.increments);
   if (ends) decision.output_tags.push_back("final");
@@ -277,6 +278,16 @@ std::string Coupler::committedState() const {
     if (const auto it = merged_.find(key); it != merged_.end())
       state += std::string(state.empty() ? "" : ", ") + key + " = " + std::to_string(it->second);
   return state;
+}
+
+std::string Coupler::likelyCause() const {
+  // A die whose smallest det F has fallen far below 1 while its mean pressure is moderate is
+  // crushed locally (a stagnation corner): its strain increment per trial grows without bound.
+  const auto j = merged_.find("die_min_jacobian");
+  if (j != merged_.end() && j->second < kCrushedJacobian)
+    return " (likely cause: the die is crushed locally, its smallest det F is " + std::to_string(j->second) +
+           " < " + std::to_string(kCrushedJacobian) + ")";
+  return "";
 }
 
 void Coupler::checkPenetration() const {

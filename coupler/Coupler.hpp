@@ -65,6 +65,8 @@ class Coupler {
   wire::Envelope expect(Peer& peer, int body, const char* what);
   void step(RMinimumControl& control, bool& ends);
   void progress(const StepDecision& decision, bool final);
+  static constexpr double kCrushedJacobian = 0.25;  // die det F below this: crushed locally
+  std::string likelyCause() const;     // a cause for an r_min breakdown, if the state shows one
   std::string committedState() const;  // h, stroke, die J and pressure, residual, penetration
   void checkPenetration() const;       // NumericalBreakdown beyond max_penetration_fraction t0
 

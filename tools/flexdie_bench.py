@@ -320,13 +320,46 @@ def coupling_study(args):
                     "ms_die": "%.2f" % (1e3 * sum(col("seconds.die")) / len(hist)),
                     "ms_interface_solve": "%.2f" % (1e3 * sum(col("seconds.interface_solve")) / len(hist)),
                     "ms_coupler_waiting": "%.2f" % (1e3 * sum(col("seconds.coupler_waiting")) / len(hist))})
+        coupling_plot(args, key, hist)
     write_csv(os.path.join(args.output, "coupling.csv"), out)
     return out
+
+
+def coupling_plot(args, key, hist):
+    """bench/coupling_<scene>.png: per increment against h, the controlling limit, the interface
+    matrix's condition, the bytes moved and the time per phase."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    h = [float(r["h"]) for r in hist]
+    fig, ax = plt.subplots(2, 2, figsize=(11, 7))
+    kinds = sorted({r["limit"].split(" ")[0] for r in hist})
+    ax[0][0].scatter(h, [kinds.index(r["limit"].split(" ")[0]) for r in hist], s=4)
+    ax[0][0].set_yticks(range(len(kinds)))
+    ax[0][0].set_yticklabels(kinds)
+    ax[0][0].set_title("controlling limit")
+    ax[0][1].semilogy(h, [float(r["interface.condition"]) for r in hist])
+    ax[0][1].set_title("1-norm condition of the interface matrix")
+    ax[1][0].plot(h, [float(r["bytes.increment"]) / 1e3 for r in hist])
+    ax[1][0].set_title("kB moved per increment (all channels)")
+    for name in ("seconds.increment", "seconds.sheet", "seconds.die", "seconds.interface_solve"):
+        ax[1][1].semilogy(h, [1e3 * max(float(r[name]), 1e-6) for r in hist], label=name.split(".")[1], lw=0.8)
+    ax[1][1].set_title("ms per increment")
+    ax[1][1].legend(fontsize=8)
+    for a in ax.flat:
+        a.set_xlabel("h [mm]")
+    fig.suptitle("scene %s: coupling study" % key)
+    fig.tight_layout()
+    fig.savefig(os.path.join(args.output, "coupling_%s.png" % key), dpi=100)
+    plt.close(fig)
 
 
 def overhead(args):
     """bench_coupled_run: in-process against three processes on scene A to the comparison height."""
     exe = os.path.join(args.build, "bin", "bench_coupled_run")
+    done = os.path.join(args.output, "overhead.csv")
+    if args.reuse and os.path.exists(done):
+        return read(done)
     if not os.path.exists(exe):
         return []
     s = prepare(load(SCENES["A"]), lambda s: None, "overhead", COMPARE_H)
@@ -342,8 +375,10 @@ def overhead(args):
         data = json.loads(proc.stdout)
     except ValueError:
         return []
-    return [{"run": b["name"].split("/")[0].replace("BM_", ""), "wall_ms": "%.0f" % b["real_time"]}
-            for b in data.get("benchmarks", [])]
+    out = [{"run": b["name"].split("/")[0].replace("BM_", ""), "wall_ms": "%.0f" % b["real_time"]}
+           for b in data.get("benchmarks", [])]
+    write_csv(os.path.join(args.output, "overhead.csv"), out)
+    return out
 
 
 def write_csv(path, rows):
@@ -437,7 +472,7 @@ def write_docs(args, rows, hard, coupling, over):
                   ("%.2f" % e1 if e1 else "?", "%.2f" % e2 if e2 else "?", key), ""]
         ref = os.path.join(args.output, "reference_%s" % key, "reference.txt")
         if os.path.exists(ref):
-            info = dict(l.strip().split(": ", 1) for l in open(ref) if ": " in l)
+            info = dict(l.rstrip("\n").split(": ", 1) for l in open(ref) if ": " in l)
             lines += ["CalculiX reference of scene %s (`./flexdie reference %s`): %s; %s increments, %s s." %
                       (key, SCENES[key], info.get("status"), info.get("increments"), info.get("wall_s")), ""]
     if hard:
@@ -460,7 +495,8 @@ def write_docs(args, rows, hard, coupling, over):
                 r["scene"], r["increments"], r["limits"], r["unknowns"], r["condition_min"], r["condition_max"],
                 r["active_max"], r["slipping_max"], r["resolves"], r["chatter_increments"], r["kb_per_increment"],
                 r["ms_increment"], r["ms_sheet"], r["ms_die"], r["ms_interface_solve"], r["ms_coupler_waiting"]))
-        lines.append("")
+        lines += ["", "Per increment against h: `bench/coupling_A.png`, `bench/coupling_B.png`; every column "
+                  "per increment in the runs' history.csv (`bench/runs/*_coupling/`).", ""]
     if over:
         base = next((float(o["wall_ms"]) for o in over if o["run"] == "InProcessMemory"), None)
         lines += ["Three processes against one (`build/bin/bench_coupled_run`, scene A to h = %g, 3 runs each): " %

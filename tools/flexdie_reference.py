@@ -259,8 +259,9 @@ def write_deck(scene, args, path):
             w("*SURFACE INTERACTION, NAME=SI%d\n" % k)
             w("*SURFACE BEHAVIOR, PRESSURE-OVERCLOSURE=LINEAR\n%.6g, %.6g\n" % (slope, 0.01 * slope * 1e-3))
             if mu > 0:
-                w("*FRICTION\n%.6g, %.6g\n" % (mu, slope))
-            w("*CONTACT PAIR, INTERACTION=SI%d, TYPE=SURFACE TO SURFACE\n%s, %s\n" % (k, slave, master))
+                w("*FRICTION\n%.6g, %.6g\n" % (mu, args.stick_slope * slope))
+            w("*CONTACT PAIR, INTERACTION=SI%d, TYPE=%s\n%s, %s\n" %
+              (k, "SURFACE TO SURFACE" if args.contact == "surface" else "NODE TO SURFACE", slave, master))
         w("*BOUNDARY\nNDIEAXIS, 1, 1\nNSHEETAXIS, 1, 1\n")
         if die.container_wall or not die.HasField("container_wall"):
             w("NWALL, 1, 1\n")
@@ -360,6 +361,10 @@ def main():
     ap.add_argument("--stroke", type=float, help="final piston stroke (default: dome volume x 1.3)")
     ap.add_argument("--initial-increment", type=float, default=0.002)
     ap.add_argument("--max-increment", type=float, default=0.01)
+    ap.add_argument("--contact", choices=["surface", "node"], default="surface",
+                    help="CalculiX contact: surface-to-surface (default) or node-to-surface penalty")
+    ap.add_argument("--stick-slope", type=float, default=0.02,
+                    help="CalculiX stick slope (shear stress per slip) as a fraction of the normal slope [0.02]")
     ap.add_argument("--heights", type=float, nargs="*", default=[],
                     help="profiles at these h too (besides the scene's reported heights)")
     ap.add_argument("--no-run", action="store_true", help="write the deck only")
