@@ -444,7 +444,7 @@ def write_docs(args, rows, hard, coupling, over):
     commit = subprocess.run(["git", "-C", ROOT, "rev-parse", "--short", "HEAD"], capture_output=True,
                             text=True).stdout.strip()
     lines.append("Measured by `./flexdie bench%s` on %s (commit %s): %s, %d cores, %s, Python %s. "
-                 "One run at a time; wall times of whole three-process runs." %
+                 "One flexdie run at a time; wall times of whole three-process runs." %
                  (" " + " ".join(args.passed) if args.passed else "", datetime.date.today().isoformat(), commit,
                   cpu, os.cpu_count(), platform.platform(terse=True), platform.python_version()))
     lines.append("")
@@ -462,7 +462,7 @@ def write_docs(args, rows, hard, coupling, over):
                 r["ms_per_increment"], fmt_pct(r["refined_pole_t"]), fmt_pct(r["refined_profile_rms"]),
                 fmt_pct(r["refined_stroke"]), fmt_pct(r["refined_force"]), fmt_pct(r["ccx_pole_t"]),
                 fmt_pct(r["ccx_profile_rms"]), fmt_pct(r["ccx_stroke"]), fmt_pct(r["ccx_force"])))
-        die = [(float(r["dofs"]), float(r["wall_s"])) for r in sel if r["family"] in ("die nodes", "default", "refined")
+        die = [(float(r["dofs"]), float(r["wall_s"])) for r in sel if r["family"] in ("die nodes", "default")
                and r["reached"]]
         per = [(float(r["dofs"]), float(r["ms_per_increment"])) for r in sel
                if r["family"] in ("die nodes", "default") and r["reached"]]
@@ -473,8 +473,9 @@ def write_docs(args, rows, hard, coupling, over):
         ref = os.path.join(args.output, "reference_%s" % key, "reference.txt")
         if os.path.exists(ref):
             info = dict(l.rstrip("\n").split(": ", 1) for l in open(ref) if ": " in l)
-            lines += ["CalculiX reference of scene %s (`./flexdie reference %s`): %s; %s increments, %s s." %
-                      (key, SCENES[key], info.get("status"), info.get("increments"), info.get("wall_s")), ""]
+            command = info.get("command", "./flexdie reference " + SCENES[key])
+            lines += ["CalculiX reference of scene %s (`%s`): %s; %s increments, %s s." %
+                      (key, command, info.get("status"), info.get("increments"), info.get("wall_s")), ""]
     if hard:
         lines += ["### Hard cases (cases/hard/, full resolution)", "",
                   "| case | target h | outcome | h | increments | wall s | pole t | max penetration % t0 | finite | diagnostic |",

@@ -363,8 +363,8 @@ def main():
     ap.add_argument("--max-increment", type=float, default=0.01)
     ap.add_argument("--contact", choices=["surface", "node"], default="surface",
                     help="CalculiX contact: surface-to-surface (default) or node-to-surface penalty")
-    ap.add_argument("--stick-slope", type=float, default=0.02,
-                    help="CalculiX stick slope (shear stress per slip) as a fraction of the normal slope [0.02]")
+    ap.add_argument("--stick-slope", type=float, default=0.005,
+                    help="CalculiX stick slope (shear stress per slip) as a fraction of the normal slope [0.005]")
     ap.add_argument("--heights", type=float, nargs="*", default=[],
                     help="profiles at these h too (besides the scene's reported heights)")
     ap.add_argument("--no-run", action="store_true", help="write the deck only")
@@ -457,10 +457,23 @@ def write_outputs(scene, history, states, stroke, outdir, rc, wall, heights):
         status = "stopped at h = %.4g, stroke %.4g (ccx rc %d: %s)" % (last[1], last[0] * stroke, rc,
                                                                      ccx_reason(outdir))
     with open(os.path.join(outdir, "reference.txt"), "w") as f:
-        f.write("status: %s\nincrements: %d\nwall_s: %.1f\nprofiles: %s\n" %
-                (status, len(history), wall, " ".join("%g" % H for H in written)))
+        f.write("status: %s\nincrements: %d\nwall_s: %.1f\nprofiles: %s\ncommand: %s\n" %
+                (status, len(history), wall, " ".join("%g" % H for H in written), reference_command()))
     print("flexdie-reference: %s; %d increments, %.1f s; profiles at %s" %
           (status, len(history), wall, written))
+
+
+def reference_command():
+    """The command that made this reference, without --output / --extract-only."""
+    out, skip = [], False
+    for a in sys.argv[1:]:
+        if skip:
+            skip = False
+        elif a == "--output":
+            skip = True
+        elif a != "--extract-only":
+            out.append(a)
+    return "./flexdie reference " + " ".join(out)
 
 
 def ccx_reason(outdir):
