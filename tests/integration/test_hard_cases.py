@@ -1,10 +1,11 @@
 """Hard variants H1-H6 of ../shared/SCENES.md (cases/hard/), coarse, through the real three
 processes (speed-against-error issue). Each case file is read with the scene schema and
 coarsened here (die 12 x 10 nodes and 16 sheet elements for scene A variants, 13 x 11 and 26
-for scene B's, to h = 8; H6 keeps its own resolutions: the quarter one runs to h = 8 as it
-is, the 4x one runs 3 increments, ~8 s each). Every variant must reach its h (the outcome
-measured for these coarse versions), and every row of history.csv must be finite with the
-largest contact penetration within 1 % of t0. A run that breaks down instead must exit
+for scene B's, to h = 8; H6 keeps its own resolutions: the quarter one runs to its h = 30 as
+it is and must stop there with the crushed-die diagnostic, the 4x one runs 3 increments, ~8 s
+each). Every other variant must reach its h (the outcome measured for these coarse
+versions), and every row of history.csv must be finite with the largest contact penetration
+within 1 % of t0. A run that breaks down instead must exit
 non-zero with a diagnostic naming the increment: the guard test provokes one (a penalty
 1000x too small) and checks the message and that history.csv is kept.
 The full-resolution outcomes are measured by `./flexdie bench --hard` (docs/validation.md).
@@ -71,7 +72,7 @@ class HardCase:
         cls.scene = cls.prepare(cls, load(cls.name))
         cls.proc, cls.rows = run(cls.scene, cls.folder)
 
-    def test_reaches_its_height(self):
+    def test_outcome(self):
         self.assertEqual(self.proc.returncode, 0, self.proc.stderr[-2000:])
         if self.scene.end.HasField("bulge_height"):
             self.assertAlmostEqual(float(self.rows[-1]["h"]), self.scene.end.bulge_height,
@@ -115,10 +116,23 @@ class H5SoftDie(HardCase, unittest.TestCase):
 
 
 class H6QuarterResolution(HardCase, unittest.TestCase):
+    """The quarter-resolution case runs as it is, to its own h = 30 (~10 s). Outcome measured:
+    it stops at h = 29.22 (increment 2159) with r_min below min_step_fraction, the die crushed
+    in its corner cell (smallest det F 0.13): the diagnostic must say so and name the
+    increment of the last history row + 1."""
     name = "h6_quarter_resolution"
 
     def prepare(self, scene):
-        return to_height(scene, 8.0)
+        scene.output.vtk = scene.output.plots = False
+        return scene
+
+    def test_outcome(self):
+        self.assertNotEqual(self.proc.returncode, 0)
+        last = int(self.rows[-1]["increment"])
+        self.assertIn("increment %d: r_min = " % (last + 1), self.proc.stderr)
+        self.assertIn("likely cause: the die is crushed locally", self.proc.stderr)
+        self.assertGreater(float(self.rows[-1]["h"]), 25.0)
+        self.assertLess(float(self.rows[-1]["die_min_jacobian"]), 0.25)
 
 
 class H6FourTimesResolution(HardCase, unittest.TestCase):
@@ -131,7 +145,7 @@ class H6FourTimesResolution(HardCase, unittest.TestCase):
         scene.output.vtk = scene.output.plots = False
         return scene
 
-    def test_reaches_its_height(self):
+    def test_outcome(self):
         self.assertEqual(self.proc.returncode, 0, self.proc.stderr[-2000:])
         self.assertEqual(len(self.rows), 3)
         self.assertGreater(float(self.rows[-1]["h"]), 0.0)
