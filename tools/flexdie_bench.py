@@ -484,7 +484,7 @@ def write_docs(args, rows, hard, coupling, over):
             lines.append("| %s | %g | %s | %.4g | %s | %s | %s | %s | %s | %s |" % (
                 r["case"], r["target_h"], r["outcome"], float(r["h"] or 0), r["increments"], r["wall_s"],
                 r["pole_t"][:6], r["max_penetration_pct_t0"], "yes" if r["finite"] else "NO",
-                r["diagnostic"].replace("|", "/")[:160]))
+                r["diagnostic"].split("; last committed state")[0].replace("|", "/")[:240]))
         lines.append("")
     if coupling:
         lines += ["### Coupling study (default scenes to h = %g, `output { coupling_study: true }`)" % COMPARE_H, "",
