@@ -58,9 +58,10 @@ AxisymmetricEfgBody::AxisymmetricEfgBody(const RectangleDomain& domain, int node
         "integration: BACKGROUND_CELLS (docs/validation-die.md)");
   if (meshfree.cell_intervals < 1 || meshfree.cell_intervals > 4)
     throw UserError("die cell_intervals must lie in [1, 4]");
-  const BackgroundCellQuadrature quadrature(
-      domain, std::max(1, (nodes_radial - 1) / meshfree.cell_intervals),
-      std::max(1, (nodes_axial - 1) / meshfree.cell_intervals), meshfree.gauss_order);
+  cells_radial_ = std::max(1, (nodes_radial - 1) / meshfree.cell_intervals);
+  cells_axial_ = std::max(1, (nodes_axial - 1) / meshfree.cell_intervals);
+  const BackgroundCellQuadrature quadrature(domain, cells_radial_, cells_axial_,
+                                            meshfree.gauss_order);
   points_.reserve(quadrature.points().size());
   for (const QuadraturePoint& q : quadrature.points()) {
     MaterialPoint p;

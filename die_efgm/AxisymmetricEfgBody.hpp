@@ -87,6 +87,9 @@ class AxisymmetricEfgBody {
   const NodeCloud& cloud() const { return *cloud_; }
   const MlsShapeFunctions& shapeFunctions() const { return *shapes_; }
   const std::vector<MaterialPoint>& points() const { return points_; }
+  // The background cell grid: cell index = cz * cellsRadial() + cr over the domain.
+  int cellsRadial() const { return cells_radial_; }
+  int cellsAxial() const { return cells_axial_; }
   std::vector<MaterialPoint>& mutablePoints() { return points_; }
   // Nodal parameters u_I (not the physical displacements: MLS does not interpolate).
   const Eigen::VectorXd& nodalParameters() const { return u_; }
@@ -125,6 +128,7 @@ class AxisymmetricEfgBody {
   Eigen::Matrix3d smallStrainAt(const Eigen::Vector2d& X, int cell) const;
 
  private:
+  int cells_radial_ = 1, cells_axial_ = 1;
   struct Cell;
   struct PointKinematics;
   struct PointState {

@@ -290,7 +290,7 @@ void DieModel::writeOutput(const OutputRequest& request) {
   out << "node,r0,z0,r,z,u_r,u_z,sigma_rr,sigma_zz,sigma_tt,sigma_rz,equivalent_strain\n";
   const NodeCloud& cloud = body_->cloud();
   const RectangleDomain& d = cloud.domain();
-  const int cells_r = cloud.nodesRadial() - 1, cells_z = cloud.nodesAxial() - 1;
+  const int cells_r = body_->cellsRadial(), cells_z = body_->cellsAxial();
   // Points of each background cell (points are laid out cell by cell).
   std::vector<std::vector<int>> cell_points(size_t(cells_r) * cells_z);
   for (size_t q = 0; q < body_->points().size(); ++q)
@@ -311,7 +311,8 @@ void DieModel::writeOutput(const OutputRequest& request) {
       if (nearest < 0 ||
           (body_->points()[q].X - X).squaredNorm() < (body_->points()[nearest].X - X).squaredNorm())
         nearest = q;
-    const MaterialPoint& p = body_->points()[nearest];
+    FLEXDIE_ASSERT(nearest >= 0, "die output: no material point in the node's background cell");
+    const MaterialPoint& p = body_->points()[size_t(nearest)];
     const Eigen::Vector4d s = voigt::fromTensor(p.sigma);
     out << node << ',' << X(0) << ',' << X(1) << ',' << X(0) + u(0) << ',' << X(1) + u(1) << ','
         << u(0) << ',' << u(1) << ',' << s(0) << ',' << s(1) << ',' << s(2) << ',' << s(3) << ','

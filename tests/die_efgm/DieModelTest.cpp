@@ -12,6 +12,9 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <sstream>
+#include <cmath>
+#include <limits>
 
 #include "base/Error.hpp"
 #include "die_efgm/DieModel.hpp"
@@ -230,6 +233,49 @@ TEST(DieModel, MissingDieIsAUserError) {
   scene = sceneA();
   scene.die->mooney_rivlin = MooneyRivlinMaterial{4.0, 1.0, 2000.0};  // two materials
   EXPECT_THROW({ DieModel die(scene); }, UserError);
+}
+
+}  // namespace
+}  // namespace flexdie
+
+namespace flexdie {
+namespace {
+
+// Output with background cells of 2 nodal intervals (meshfree cell_intervals = 2): each node's
+// stress in die_<tag>.csv is the stress of a material point near it (within one cell
+// diagonal, 1e-9 MPa). Before the fix the output searched a one-interval cell grid, found no
+// point in most cells and read points[-1] (garbage, or a segmentation fault at h = 19.5).
+TEST(DieModel, OutputTakesEachNodesStressFromAPointOfItsOwnCell) {
+  SceneParameters scene = sceneA(13, 11);
+  scene.die->meshfree.cell_intervals = 2;
+  DieModel die(scene);
+  advance(die, 5, 0.2);
+  const std::string folder = std::filesystem::temp_directory_path() / "flexdie_die_cells2";
+  std::filesystem::create_directories(folder);
+  die.writeOutput(OutputRequest{"t", folder});
+  std::ifstream in(folder + "/die_t.csv");
+  std::string line;
+  std::getline(in, line);
+  const double diagonal = std::hypot(2 * 50.0 / 12, 2 * 40.0 / 10);
+  int lines = 0;
+  double largest = 0;
+  while (std::getline(in, line)) {
+    ++lines;
+    std::vector<double> v;
+    std::stringstream row(line);
+    for (std::string cell; std::getline(row, cell, ',');) v.push_back(std::stod(cell));
+    ASSERT_EQ(v.size(), 12u);
+    const Eigen::Vector2d X(v[1], v[2]);
+    double best = std::numeric_limits<double>::infinity();
+    for (const MaterialPoint& p : die.body().points())
+      if ((p.X - X).norm() <= diagonal)
+        best = std::min(best, std::abs(p.sigma(0, 0) - v[7]) + std::abs(p.sigma(1, 1) - v[8]) +
+                                  std::abs(p.sigma(2, 2) - v[9]) + std::abs(p.sigma(0, 1) - v[10]));
+    largest = std::max(largest, std::abs(v[8]));
+    EXPECT_LT(best, 1e-9) << "node " << v[0];
+  }
+  EXPECT_EQ(lines, 13 * 11);
+  EXPECT_GT(largest, 0.01);  // the plate has loaded the die: the check compares real stresses
 }
 
 }  // namespace
