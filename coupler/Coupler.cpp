@@ -245,15 +245,11 @@ void Coupler::step(RMinimumControl& control, bool& ends) {
   merged_["seconds.interface_solve"] = solve_s;
   merged_["interface.unknowns"] = double(system.dofCount());
   if (scene_.output.coupling_study) merged_["interface.condition"] = solution.condition;
-  double bytes = 0, waiting = 0;
-  for (const auto& peer : peers_) {
-    bytes += double(peer.channel->bytesSent() + peer.channel->bytesReceived());
-    waiting += peer.channel->secondsWaiting();
-  }
-  merged_["bytes.increment"] = bytes - bytes_moved_;
-  merged_["seconds.coupler_waiting"] = waiting - seconds_waited_;
-  bytes_moved_ = bytes;
-  seconds_waited_ = waiting;
+  const ChannelTotals totals = channelTotals();
+  merged_["bytes.increment"] = totals.bytes_sent + totals.bytes_received - bytes_moved_;
+  merged_["seconds.coupler_waiting"] = totals.seconds_waiting - seconds_waited_;
+  bytes_moved_ = totals.bytes_sent + totals.bytes_received;
+  seconds_waited_ = totals.seconds_waiting;
   if (contact_)
     for (const auto& [name, value] : contact_->summary()) merged_[name] = value;
   if (!decision.output_tags.empty()) {
@@ -267,6 +263,16 @@ void Coupler::step(RMinimumControl& control, bool& ends) {
   history_->write(increment_, merged_, decision.r_min, decision.controlling);
   progress(decision, ends);
   checkPenetration();
+}
+
+Coupler::ChannelTotals Coupler::channelTotals() const {
+  ChannelTotals t;
+  for (const auto& peer : peers_) {
+    t.bytes_sent += double(peer.channel->bytesSent());
+    t.bytes_received += double(peer.channel->bytesReceived());
+    t.seconds_waiting += peer.channel->secondsWaiting();
+  }
+  return t;
 }
 
 std::string Coupler::committedState() const {
@@ -356,11 +362,7 @@ void Coupler::writeRecord(bool completed, const std::string& end_reason) const {
   coupler.set_software(std::string("flexdie-coupler ") + kSoftwareVersion);
   coupler.set_wall_time_s(since(start_));
   (*coupler.mutable_phases_s())["interface_solve"] = interface_solve_s_;
-  double waiting = 0, sent = 0, received = 0;
   for (const auto& peer : peers_) {
-    waiting += peer.channel->secondsWaiting();
-    sent += double(peer.channel->bytesSent());
-    received += double(peer.channel->bytesReceived());
     auto& p = *r.add_processes();
     p.set_role(peer.role);
     p.set_software(peer.software);
@@ -373,9 +375,10 @@ void Coupler::writeRecord(bool completed, const std::string& end_reason) const {
     p.set_bytes_sent(peer.channel->bytesReceived());
     p.set_bytes_received(peer.channel->bytesSent());
   }
-  (*coupler.mutable_phases_s())["transport"] = waiting;
-  coupler.set_bytes_sent(static_cast<std::uint64_t>(sent));
-  coupler.set_bytes_received(static_cast<std::uint64_t>(received));
+  const ChannelTotals totals = channelTotals();
+  (*coupler.mutable_phases_s())["transport"] = totals.seconds_waiting;
+  coupler.set_bytes_sent(static_cast<std::uint64_t>(totals.bytes_sent));
+  coupler.set_bytes_received(static_cast<std::uint64_t>(totals.bytes_received));
   std::string json;
   google::protobuf::util::JsonPrintOptions print;
   print.add_whitespace = true;

@@ -338,7 +338,7 @@ def sheet_state(mesh, grid, disp, t0):
     return out
 
 
-def extract(scene, mesh, grid, results, outdir):
+def extract(scene, mesh, grid, results):
     t0 = scene.sheet.thickness
     z_mid0 = scene.sheet.mid_surface_z
     history = []
@@ -390,7 +390,6 @@ def main():
           (deck, len(mesh.nodes), len(mesh.elements), stroke))
     if args.no_run:
         return 0
-    started = time.time()
     if args.extract_only:
         rc, wall = earlier_run(outdir)
     else:
@@ -398,7 +397,7 @@ def main():
     results = parse_dat(os.path.join(outdir, "ref.dat"))
     if not results:
         fail("CalculiX produced no converged increment (rc %d, see %s/ccx.log)" % (rc, outdir))
-    history, states = extract(scene, mesh, grid, results, outdir)
+    history, states = extract(scene, mesh, grid, results)
     heights = sorted(set(list(scene.report.bulge_heights) + args.heights))
     write_outputs(scene, history, states, stroke, outdir, rc, wall, heights)
     return 0
@@ -463,17 +462,24 @@ def write_outputs(scene, history, states, stroke, outdir, rc, wall, heights):
           (status, len(history), wall, written))
 
 
-def reference_command():
-    """The command that made this reference, without --output / --extract-only."""
+def arguments_without(argv, options, flags=()):
+    """argv without each of `options` and the value after it, and without `flags`: the part of
+    a command line that says what was computed, not where it went (also used by the bench)."""
     out, skip = [], False
-    for a in sys.argv[1:]:
+    for a in argv:
         if skip:
             skip = False
-        elif a == "--output":
+        elif a in options:
             skip = True
-        elif a != "--extract-only":
+        elif a not in flags:
             out.append(a)
-    return "./flexdie reference " + " ".join(out)
+    return out
+
+
+def reference_command():
+    """The command that made this reference, without --output / --extract-only."""
+    return "./flexdie reference " + " ".join(arguments_without(sys.argv[1:], ("--output",),
+                                                                 ("--extract-only",)))
 
 
 def ccx_reason(outdir):

@@ -43,11 +43,11 @@ def to_height(scene, h):
     scene.end.bulge_height = h
     del scene.report.bulge_heights[:]
     scene.report.bulge_heights.append(h)
-    scene.output.vtk = scene.output.plots = False
     return scene
 
 
 def run(scene, folder):
+    scene.output.vtk = scene.output.plots = False  # history.csv is all these tests read
     path = os.path.join(folder, scene.name + ".textproto")
     with open(path, "w") as f:
         f.write(text_format.MessageToString(scene))
@@ -123,7 +123,6 @@ class H6QuarterResolution(HardCase, unittest.TestCase):
     name = "h6_quarter_resolution"
 
     def prepare(self, scene):
-        scene.output.vtk = scene.output.plots = False
         return scene
 
     def test_outcome(self):
@@ -142,7 +141,6 @@ class H6FourTimesResolution(HardCase, unittest.TestCase):
         scene.ClearField("end")
         scene.end.increments = 3
         del scene.report.bulge_heights[:]
-        scene.output.vtk = scene.output.plots = False
         return scene
 
     def test_outcome(self):
