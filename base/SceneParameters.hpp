@@ -98,6 +98,9 @@ struct MeshfreeParameters {
   // Background cells per direction span this many nodal intervals, [1, 4] (the projection
   // domain of the volumetric strain is one cell).
   int cell_intervals = 1;
+  // Nodal integration only: the stabilization of the smoothed gradients against the
+  // nodal-spacing modes, alpha in c = alpha (G + |p|) (die_efgm/AxisymmetricEfgBody.hpp), [0, 10].
+  double nodal_stabilization = 1.0;
 };
 
 struct CloudPerturbation {

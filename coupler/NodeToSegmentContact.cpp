@@ -1,20 +1,28 @@
 #include "coupler/NodeToSegmentContact.hpp"
 
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 #include <sstream>
 
 #include "base/Error.hpp"
 
 namespace flexdie {
 namespace {
-bool active(const ContactPoint& c) { return c.state != ContactState::Free; }
+bool active(const ContactPoint& c) {
+  return c.state != ContactState::Free;
+}
 // How far (as a fraction of the end segment's length) a slave may lie beyond the master's end
 // and still project onto it.
 constexpr double kEndExtension = 0.05;
 // A state change due within this fraction of the trial is made at once (r = 0) and the
 // interface system solved again, instead of a step of that length.
 constexpr double kImmediateFraction = 1e-5;
+// A free point that would touch within this fraction of the trial is brought into contact at
+// once and the increment re-solved (a positive gap of at most this fraction of its approach, which
+// the gap term of eq. (13) then closes). Without it a point whose approach is not linear in r can
+// land short again and again with r4 shrinking geometrically to a zero step (scene B's sheet top
+// against the die ring's fillet: r4 = 1.6e-3, 2e-4, 2.5e-5, 3e-6, 4e-7, then the stop).
+constexpr double kImmediateTouchFraction = 1e-3;
 }  // namespace
 
 NodeToSegmentContact::NodeToSegmentContact(const SceneParameters& scene, double length_scale)
@@ -82,7 +90,8 @@ void NodeToSegmentContact::project(const InterfaceSystem& system, const Eigen::M
     // segment: no contact partner. Within it the end segment is extended (contact at its end
     // node): a slave at a clamped master end (the die's corner under the clamped sheet edge,
     // off the end only by the wall penalty's compliance) keeps its partner and its force.
-    if ((j == 0 && xi_free < -kEndExtension) || (j + 2 == m.size() && xi_free > 1 + kEndExtension)) {
+    if ((j == 0 && xi_free < -kEndExtension) ||
+        (j + 2 == m.size() && xi_free > 1 + kEndExtension)) {
       beyond_end = true;
       continue;
     }
@@ -152,7 +161,8 @@ void NodeToSegmentContact::prepare(const InterfaceSystem& system) {
       continue;
     }
     if (!active(c) && (c.gap <= touch || c.touching))
-      switchState(c, pair_parameters_[c.pair].friction > 0 ? ContactState::Stick : ContactState::Slip);
+      switchState(c,
+                  pair_parameters_[c.pair].friction > 0 ? ContactState::Stick : ContactState::Slip);
     c.touching = false;
     c.flips = 0;
     if (active(c)) statistics_.max_penetration = std::max(statistics_.max_penetration, -c.gap);
@@ -174,7 +184,8 @@ ContactContribution NodeToSegmentContact::contribution(const InterfaceSystem& sy
     if (!active(c)) continue;
     Eigen::Matrix2d E = c.beta_n * forceDirection(c) * c.normal.transpose();
     if (c.state == ContactState::Stick) E += c.beta_t * c.tangent * c.tangent.transpose();
-    if (c.state == ContactState::Slip && pair_parameters_[c.pair].friction > 0) out.symmetric = false;
+    if (c.state == ContactState::Slip && pair_parameters_[c.pair].friction > 0)
+      out.symmetric = false;
     const Eigen::Vector2d f = -c.beta_n * c.gap / gapScale() * forceDirection(c);
     // N_c: +1 on the slave, -(1 - xi), -xi on the master's segment ends.
     const std::pair<Eigen::Index, double> nc[3] = {
@@ -197,7 +208,8 @@ ContactContribution NodeToSegmentContact::contribution(const InterfaceSystem& sy
 
 void NodeToSegmentContact::switchState(ContactPoint& c, ContactState to) {
   if (to == ContactState::Free) c.lambda_n = c.lambda_t = 0;
-  if (to == ContactState::Slip) c.slip_sign = c.lambda_t > 0 ? -1 : (c.lambda_t < 0 ? 1 : c.slip_sign);
+  if (to == ContactState::Slip)
+    c.slip_sign = c.lambda_t > 0 ? -1 : (c.lambda_t < 0 ? 1 : c.slip_sign);
   c.state = to;
   ++c.flips;
 }
@@ -206,15 +218,25 @@ int NodeToSegmentContact::evaluate(const Eigen::VectorXd& d) {
   int switched = 0;
   for (auto& c : points_) {
     Eigen::Vector2d rel = d.segment<2>(2 * c.slave);
-    if (c.master_a >= 0) rel -= (1 - c.xi) * d.segment<2>(2 * c.master_a) + c.xi * d.segment<2>(2 * c.master_b);
+    if (c.master_a >= 0)
+      rel -= (1 - c.xi) * d.segment<2>(2 * c.master_a) + c.xi * d.segment<2>(2 * c.master_b);
     c.dgap_n = c.normal.dot(rel);
     c.dgap_t = c.tangent.dot(rel);
     c.dlambda_n = c.dlambda_t = 0;
-    if (!active(c)) continue;
+    if (!active(c)) {
+      if (c.candidate && c.flips < 3 && c.gap > 0 && c.gap + c.dgap_n < 0 &&
+          c.gap < kImmediateTouchFraction * -c.dgap_n) {
+        switchState(
+            c, pair_parameters_[c.pair].friction > 0 ? ContactState::Stick : ContactState::Slip);
+        ++switched;
+      }
+      continue;
+    }
     const double mu = pair_parameters_[c.pair].friction;
     c.dlambda_n = -c.beta_n * (c.dgap_n + c.gap / gapScale());
-    c.dlambda_t = c.state == ContactState::Stick ? -c.beta_t * c.dgap_t
-                                                 : -c.slip_sign * mu * (c.lambda_n + c.dlambda_n) - c.lambda_t;
+    c.dlambda_t = c.state == ContactState::Stick
+                      ? -c.beta_t * c.dgap_t
+                      : -c.slip_sign * mu * (c.lambda_n + c.dlambda_n) - c.lambda_t;
     if (c.flips >= 3) {  // chatter: hold the point in contact for this increment
       ++statistics_.chatter;
       continue;

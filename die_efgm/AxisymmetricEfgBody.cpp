@@ -7,6 +7,7 @@
 
 #include "base/Error.hpp"
 #include "die_efgm/AxisymmetricVoigt.hpp"
+#include "die_efgm/StabilizedNodalQuadrature.hpp"
 
 namespace flexdie {
 
@@ -52,28 +53,42 @@ AxisymmetricEfgBody::AxisymmetricEfgBody(const RectangleDomain& domain, int node
   cloud_ = std::make_unique<NodeCloud>(domain, nodes_radial, nodes_axial, meshfree.dilation,
                                        perturbation);
   shapes_ = std::make_unique<MlsShapeFunctions>(*cloud_, meshfree);
-  if (meshfree.integration != DieIntegration::BackgroundCells)
-    throw UserError(
-        "die: stabilized conforming nodal integration is not implemented; use "
-        "integration: BACKGROUND_CELLS (docs/validation-die.md)");
   if (meshfree.cell_intervals < 1 || meshfree.cell_intervals > 4)
     throw UserError("die cell_intervals must lie in [1, 4]");
-  cells_radial_ = std::max(1, (nodes_radial - 1) / meshfree.cell_intervals);
-  cells_axial_ = std::max(1, (nodes_axial - 1) / meshfree.cell_intervals);
-  const BackgroundCellQuadrature quadrature(domain, cells_radial_, cells_axial_,
-                                            meshfree.gauss_order);
-  points_.reserve(quadrature.points().size());
-  for (const QuadraturePoint& q : quadrature.points()) {
-    MaterialPoint p;
-    p.X = q.X;
-    p.cell = q.cell;
-    p.weight = q.area * (axisymmetric() ? kTwoPi * q.X(0) : 1.0);
-    p.shape = shapes_->evaluate(q.X, true, pointName(int(points_.size()), p));
-    points_.push_back(std::move(p));
+  if (meshfree.integration == DieIntegration::StabilizedNodal) {
+    // One point per node, each its own projection domain (the F-bar projection is the identity).
+    cells_radial_ = nodes_radial;
+    cells_axial_ = nodes_axial;
+    const StabilizedNodalQuadrature quadrature(*cloud_, *shapes_, meshfree.gauss_order,
+                                               axisymmetric());
+    for (const NodalIntegrationPoint& q : quadrature.points()) {
+      MaterialPoint p;
+      p.X = q.X;
+      p.cell = int(points_.size());
+      p.weight = q.area * (axisymmetric() ? kTwoPi * q.X(0) : 1.0);
+      p.shape = q.shape;
+      points_.push_back(std::move(p));
+      subcells_.push_back(q.subcells);
+    }
+  } else {
+    cells_radial_ = std::max(1, (nodes_radial - 1) / meshfree.cell_intervals);
+    cells_axial_ = std::max(1, (nodes_axial - 1) / meshfree.cell_intervals);
+    const BackgroundCellQuadrature quadrature(domain, cells_radial_, cells_axial_,
+                                              meshfree.gauss_order);
+    points_.reserve(quadrature.points().size());
+    for (const QuadraturePoint& q : quadrature.points()) {
+      MaterialPoint p;
+      p.X = q.X;
+      p.cell = q.cell;
+      p.weight = q.area * (axisymmetric() ? kTwoPi * q.X(0) : 1.0);
+      p.shape = shapes_->evaluate(q.X, true, pointName(int(points_.size()), p));
+      points_.push_back(std::move(p));
+    }
   }
-  cells_.resize(quadrature.cellCount());
+  cells_.resize(size_t(cells_radial_) * cells_axial_);
   buildCells();
   u_ = Eigen::VectorXd::Zero(dofCount());
+  stabilization_force_ = Eigen::VectorXd::Zero(dofCount());
 }
 
 AxisymmetricEfgBody::~AxisymmetricEfgBody() = default;
@@ -137,6 +152,37 @@ void AxisymmetricEfgBody::buildPattern() {
   K_.finalize();
   K_.makeCompressed();
   pattern_built_ = true;
+}
+
+int AxisymmetricEfgBody::cellOfNode(int node) const {
+  if (meshfree_.integration == DieIntegration::StabilizedNodal) return node;
+  const RectangleDomain& d = cloud_->domain();
+  const Eigen::Vector2d X = cloud_->position(node);
+  const int cr =
+      std::clamp(int((X(0) - d.r_min) / (d.r_max - d.r_min) * cells_radial_), 0, cells_radial_ - 1);
+  const int cz =
+      std::clamp(int((X(1) - d.z_min) / (d.z_max - d.z_min) * cells_axial_), 0, cells_axial_ - 1);
+  return cz * cells_radial_ + cr;
+}
+
+AxisymmetricEfgBody::RecoveredStress AxisymmetricEfgBody::recoveredStress(int node) const {
+  FLEXDIE_ASSERT(nodalIntegration(), "recoveredStress needs nodal integration");
+  const int nr = cloud_->nodesRadial(), nz = cloud_->nodesAxial();
+  const int i = node % nr, j = node / nr;
+  RecoveredStress out{Eigen::Matrix3d::Zero(), Eigen::Vector2d::Zero()};
+  double weight = 0;
+  for (int dj = -1; dj <= 1; ++dj)
+    for (int di = -1; di <= 1; ++di) {
+      if (i + di < 0 || i + di >= nr || j + dj < 0 || j + dj >= nz) continue;
+      const MaterialPoint& p = points_[size_t(cloud_->index(i + di, j + dj))];
+      const double w = (di == 0 ? 2.0 : 1.0) * (dj == 0 ? 2.0 : 1.0);
+      out.sigma += w * p.sigma;
+      out.at += w * p.X;
+      weight += w;
+    }
+  out.sigma /= weight;
+  out.at /= weight;
+  return out;
 }
 
 double AxisymmetricEfgBody::weightOf(const Eigen::Vector2d& X, DomainSide side) const {
@@ -244,6 +290,33 @@ void AxisymmetricEfgBody::addGeometricStiffness(const Cell& cell, int q, const P
   }
 }
 
+// Modulus of the nodal-integration stabilization: alpha (G + |p|), p the point's mean stress. The
+// shear modulus alone would let a compressive pressure well above G (the geometric stiffness
+// -|p| grad du : grad du^T of a nodal-spacing rotation mode) turn the tangent indefinite.
+double AxisymmetricEfgBody::stabilizationModulus(const MaterialPoint& p) const {
+  const double G = hypoelastic_ ? hypoelastic_->shearModulus() : mooney_rivlin_->shearModulus();
+  return meshfree_.nodal_stabilization * (G + std::abs(p.sigma.trace()) / 3.0);
+}
+
+// Sub-cell stabilization of nodal integration (after Puso, Chen, Zywicz & Elmer 2008):
+//   Pi_s = 1/2 sum_L sum_s c_L w_s |(G_s - G_L) u|^2  (the full in-plane gradient, both
+// components), zero for linear fields, so the patch tests and the volume constraint (one per
+// node) are untouched. Taken incrementally: K_s here, the force c K_s du summed at commit.
+void AxisymmetricEfgBody::addStabilization(const Cell& cell, int q, Eigen::MatrixXd& Kcell) const {
+  const int index = cell.points[q];
+  if (subcells_.empty() || !(meshfree_.nodal_stabilization > 0)) return;
+  const double c = stabilizationModulus(points_[index]);
+  for (const SmoothingSubcell& s : subcells_[index]) {
+    const Eigen::MatrixXd M = c * s.weight * (s.difference.transpose() * s.difference);
+    for (Eigen::Index a = 0; a < M.rows(); ++a)
+      for (Eigen::Index b = 0; b < M.cols(); ++b) {
+        const int ia = 2 * cell.local[q][a], ib = 2 * cell.local[q][b];
+        Kcell(ia, ib) += M(a, b);
+        Kcell(ia + 1, ib + 1) += M(a, b);
+      }
+  }
+}
+
 const Eigen::SparseMatrix<double>& AxisymmetricEfgBody::assembleTangent(long increment) {
   if (!pattern_built_) buildPattern();
   std::fill(K_.valuePtr(), K_.valuePtr() + K_.nonZeros(), 0.0);
@@ -280,7 +353,10 @@ const Eigen::SparseMatrix<double>& AxisymmetricEfgBody::assembleTangent(long inc
           k[q].volume * materialTangent(points_[cell.points[q]], jacobian) * Bq;
     }
     Kcell.noalias() = Bstack.transpose() * CB;
-    for (int q = 0; q < nq; ++q) addGeometricStiffness(cell, q, k[q], Kcell);
+    for (int q = 0; q < nq; ++q) {
+      addGeometricStiffness(cell, q, k[q], Kcell);
+      addStabilization(cell, q, Kcell);
+    }
     scatterAdd(cell.dofs, Kcell);
   }
   for (const PenaltyConstraint& c : penalties_) {
@@ -325,7 +401,7 @@ Eigen::VectorXd AxisymmetricEfgBody::internalForce() const {
     if (meshfree_.volumetric_projection) fcell += bbar * (pressure_volume / volume);
     for (int a = 0; a < nd; ++a) f(cell.dofs[a]) += fcell(a);
   }
-  return f;
+  return f + stabilization_force_;
 }
 
 Eigen::VectorXd AxisymmetricEfgBody::penaltyForce(
@@ -460,6 +536,19 @@ void AxisymmetricEfgBody::commitIncrement(const Eigen::VectorXd& du, long increm
                                (updated[q].F.determinant() > 0 ? " got a non-finite stress"
                                                                : " turned inside out (J <= 0)") +
                                " in increment " + std::to_string(increment));
+  }
+  for (size_t q = 0; q < subcells_.size() && meshfree_.nodal_stabilization > 0; ++q) {
+    const ShapeValues& shape = points_[q].shape;
+    Eigen::Matrix2Xd dU(2, shape.nodes.size());  // rows u_r, u_z over the point's nodes
+    for (size_t a = 0; a < shape.nodes.size(); ++a)
+      dU.col(Eigen::Index(a)) = du.segment<2>(2 * shape.nodes[a]);
+    const double c = stabilizationModulus(points_[q]);
+    for (const SmoothingSubcell& s : subcells_[q]) {
+      const Eigen::Matrix2d dH = dU * s.difference.transpose();       // (G_s - G_L) du, 2 x 2
+      const Eigen::Matrix2Xd f = c * s.weight * (dH * s.difference);  // per node, per component
+      for (size_t a = 0; a < shape.nodes.size(); ++a)
+        stabilization_force_.segment<2>(2 * shape.nodes[a]) += f.col(Eigen::Index(a));
+    }
   }
   for (size_t q = 0; q < updated.size(); ++q) {
     points_[q].F = updated[q].F;

@@ -34,6 +34,7 @@
 #include "die_efgm/MlsShapeFunctions.hpp"
 #include "die_efgm/MooneyRivlin.hpp"
 #include "die_efgm/NodeCloud.hpp"
+#include "die_efgm/StabilizedNodalQuadrature.hpp"
 
 namespace flexdie {
 
@@ -87,9 +88,24 @@ class AxisymmetricEfgBody {
   const NodeCloud& cloud() const { return *cloud_; }
   const MlsShapeFunctions& shapeFunctions() const { return *shapes_; }
   const std::vector<MaterialPoint>& points() const { return points_; }
-  // The background cell grid: cell index = cz * cellsRadial() + cr over the domain.
+  // The projection domains: background cells (cell index = cz * cellsRadial() + cr over the
+  // domain) or, with nodal integration, one per node (index = node, nodes_radial x nodes_axial).
   int cellsRadial() const { return cells_radial_; }
   int cellsAxial() const { return cells_axial_; }
+  // The projection domain that holds node `node`'s reference position.
+  int cellOfNode(int node) const;
+  bool nodalIntegration() const { return !subcells_.empty(); }
+  // Nodal integration: the Cauchy stress at a node recovered from its own and its grid
+  // neighbours' points with the weights (1 2 1) x (1 2 1). Nodal integration of a nearly
+  // incompressible solid carries a pressure checkerboard at the nodal spacing (one volume
+  // constraint per node, the Q1/P0 pattern; docs/validation-die.md); this filter removes that
+  // mode exactly and keeps a linear stress field exact at the same-weighted mean of the points'
+  // reference positions (`at`; the node itself inside a regular grid). Output only.
+  struct RecoveredStress {
+    Eigen::Matrix3d sigma;
+    Eigen::Vector2d at;
+  };
+  RecoveredStress recoveredStress(int node) const;
   std::vector<MaterialPoint>& mutablePoints() { return points_; }
   // Nodal parameters u_I (not the physical displacements: MLS does not interpolate).
   const Eigen::VectorXd& nodalParameters() const { return u_; }
@@ -113,8 +129,8 @@ class AxisymmetricEfgBody {
   // Dead traction t (reference configuration) on one side [N], full 360 degrees.
   Eigen::VectorXd sideTraction(DomainSide side, const Eigen::Vector2d& traction) const;
 
-  // Largest principal strain increment (magnitude) over the integration points, or (cell_mean) over the
-  // background cells' volume-mean strain increments.
+  // Largest principal strain increment (magnitude) over the integration points, or (cell_mean) over
+  // the background cells' volume-mean strain increments.
   StrainIncrementMeasure measureIncrement(const Eigen::VectorXd& du, bool cell_mean = false) const;
   // Advance the state by the nodal increment du: u += du, F, stress, equivalent strain.
   void commitIncrement(const Eigen::VectorXd& du, long increment);
@@ -141,6 +157,8 @@ class AxisymmetricEfgBody {
   void strainOperator(const Cell& cell, int q, const PointKinematics& k, Eigen::MatrixXd& B) const;
   void addGeometricStiffness(const Cell& cell, int q, const PointKinematics& k,
                              Eigen::MatrixXd& Kcell) const;
+  double stabilizationModulus(const MaterialPoint& point) const;
+  void addStabilization(const Cell& cell, int q, Eigen::MatrixXd& Kcell) const;
   Eigen::Matrix4d materialTangent(const MaterialPoint& point, double cell_jacobian) const;
   void scatterAdd(const std::vector<int>& dofs, const Eigen::MatrixXd& block);
   void advanceCell(const Cell& cell, const Eigen::VectorXd& du, std::vector<PointState>* out,
@@ -156,6 +174,8 @@ class AxisymmetricEfgBody {
   std::optional<MooneyRivlin> mooney_rivlin_;
   std::vector<MaterialPoint> points_;
   std::vector<Cell> cells_;
+  std::vector<std::vector<SmoothingSubcell>> subcells_;  // per point (nodal integration)
+  Eigen::VectorXd stabilization_force_;                  // accumulated c K_s du
   std::vector<PenaltyConstraint> penalties_;
   Eigen::SparseMatrix<double> K_;
   bool pattern_built_ = false;

@@ -3,6 +3,7 @@
 add_library(flexdie_die_efgm
   AxisymmetricEfgBody.cpp
   BackgroundCellQuadrature.cpp
+  StabilizedNodalQuadrature.cpp
   CellGridNeighbourSearch.cpp
   DieModel.cpp
   HypoelasticJaumann.cpp

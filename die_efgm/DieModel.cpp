@@ -7,8 +7,8 @@
 
 #include <algorithm>
 #include <fstream>
-#include <numbers>
 #include <limits>
+#include <numbers>
 
 #include "base/Error.hpp"
 #include "die_efgm/AxisymmetricVoigt.hpp"
@@ -211,8 +211,9 @@ Summary DieModel::commit(double r_min) {
 // tangential part), which the increments, each along its own increment's normal, do not.
 void DieModel::setContactForces(const Eigen::VectorXd& point_forces) {
   if (point_forces.size() != lambda_.size())
-    throw UserError("die: " + std::to_string(point_forces.size()) + " contact force components for " +
-                    std::to_string(lambda_.size() / 2) + " top-face points");
+    throw UserError("die: " + std::to_string(point_forces.size()) +
+                    " contact force components for " + std::to_string(lambda_.size() / 2) +
+                    " top-face points");
   if (!point_forces.allFinite())
     throw NumericalBreakdown("die: non-finite (NaN) contact forces after increment " +
                              std::to_string(increment_));
@@ -231,9 +232,8 @@ void DieModel::setUpBoundaryRing() {
   auto add = [&](DomainSide side, bool reverse) {
     std::vector<int> nodes = cloud.sideNodes(side);
     const int axis = (side == DomainSide::Bottom || side == DomainSide::Top) ? 0 : 1;
-    std::sort(nodes.begin(), nodes.end(), [&](int a, int b) {
-      return cloud.position(a)(axis) < cloud.position(b)(axis);
-    });
+    std::sort(nodes.begin(), nodes.end(),
+              [&](int a, int b) { return cloud.position(a)(axis) < cloud.position(b)(axis); });
     if (reverse) std::reverse(nodes.begin(), nodes.end());
     for (int n : nodes) {
       boundary_reference_.push_back(cloud.position(n));
@@ -281,7 +281,8 @@ Summary DieModel::summary() const {
 
 // <folder>/die_<tag>.csv and die_<tag>.vtp (ParaView): per node its reference and current
 // position, physical displacement, the stress and equivalent strain of its nearest integration
-// point.
+// point (with nodal integration: its own point's strain and the recovered stress,
+// AxisymmetricEfgBody::recoveredStress).
 void DieModel::writeOutput(const OutputRequest& request) {
   const std::string path = request.folder + "/die_" + request.tag + ".csv";
   std::ofstream out(path);
@@ -289,7 +290,6 @@ void DieModel::writeOutput(const OutputRequest& request) {
   out.precision(10);
   out << "node,r0,z0,r,z,u_r,u_z,sigma_rr,sigma_zz,sigma_tt,sigma_rz,equivalent_strain\n";
   const NodeCloud& cloud = body_->cloud();
-  const RectangleDomain& d = cloud.domain();
   const int cells_r = body_->cellsRadial(), cells_z = body_->cellsAxial();
   // Points of each background cell (points are laid out cell by cell).
   std::vector<std::vector<int>> cell_points(size_t(cells_r) * cells_z);
@@ -302,18 +302,15 @@ void DieModel::writeOutput(const OutputRequest& request) {
     const Eigen::Vector2d X = cloud.position(node);
     const Eigen::Vector2d u =
         body_->displacementAt(body_->shapeFunctions().evaluate(X, false, "die output node"));
-    const int cr =
-        std::clamp(int((X(0) - d.r_min) / (d.r_max - d.r_min) * cells_r), 0, cells_r - 1);
-    const int cz =
-        std::clamp(int((X(1) - d.z_min) / (d.z_max - d.z_min) * cells_z), 0, cells_z - 1);
     int nearest = -1;
-    for (int q : cell_points[size_t(cz) * cells_r + cr])
+    for (int q : cell_points[size_t(body_->cellOfNode(node))])
       if (nearest < 0 ||
           (body_->points()[q].X - X).squaredNorm() < (body_->points()[nearest].X - X).squaredNorm())
         nearest = q;
-    FLEXDIE_ASSERT(nearest >= 0, "die output: no material point in the node's background cell");
+    FLEXDIE_ASSERT(nearest >= 0, "die output: no material point in the node's cell");
     const MaterialPoint& p = body_->points()[size_t(nearest)];
-    const Eigen::Vector4d s = voigt::fromTensor(p.sigma);
+    const Eigen::Vector4d s =
+        voigt::fromTensor(body_->nodalIntegration() ? body_->recoveredStress(node).sigma : p.sigma);
     out << node << ',' << X(0) << ',' << X(1) << ',' << X(0) + u(0) << ',' << X(1) + u(1) << ','
         << u(0) << ',' << u(1) << ',' << s(0) << ',' << s(1) << ',' << s(2) << ',' << s(3) << ','
         << p.equivalent_strain << '\n';

@@ -226,6 +226,7 @@ DieParameters readDie(const SceneReader& in, const Node& node) {
     mf.gauss_order = in.integer(m, "gauss_order", {1, 6}, mf.gauss_order);
     mf.volumetric_projection = in.flag(m, "volumetric_projection", mf.volumetric_projection);
     mf.cell_intervals = in.integer(m, "cell_intervals", {1, 4}, mf.cell_intervals);
+    mf.nodal_stabilization = in.number(m, "nodal_stabilization", {0, 10}, mf.nodal_stabilization);
   }
   if (in.has(node, "perturbation")) {
     const Node p = in.child(node, "perturbation");

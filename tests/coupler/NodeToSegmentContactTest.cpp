@@ -39,7 +39,7 @@ InterfaceSystem onePoint(const Eigen::Vector2d& position, const Eigen::Vector2d&
 }
 
 struct Step {
-  Eigen::Vector2d d;     // trial point displacement
+  Eigen::Vector2d d;  // trial point displacement
   double r_min = 1;
   std::string limit;
   int resolves = 0;
@@ -88,7 +88,8 @@ TEST(NodeToSegmentContact, AFreePointLandsExactlyOnTheToolThenIsCarried) {
 // r4, separating: a point pressed with lambda_n = N (penetration N / beta) and then pulled up
 // by a trial of P = 2 N lets go exactly where its force vanishes and is free afterwards. With
 // the penetration correction f_c = N in the same increment: dz = (P + N) / (k + beta),
-// d(lambda_n) = N - beta dz, so r = N / (beta (P + N) / (k + beta) - N) = (k + beta) / (2 beta - k).
+// d(lambda_n) = N - beta dz, so r = N / (beta (P + N) / (k + beta) - N) = (k + beta) / (2 beta -
+// k).
 TEST(NodeToSegmentContact, ACompressedPointSeparatesWhereItsForceVanishes) {
   NodeToSegmentContact contact(floorScene(0.0), 1.0);
   Eigen::Vector2d x(3.0, 0.0);
@@ -113,6 +114,22 @@ TEST(NodeToSegmentContact, AZeroForcePointPulledAwayIsReleasedNotAZeroStep) {
   EXPECT_DOUBLE_EQ(s.r_min, 1.0);
   EXPECT_NEAR(s.d.y(), 0.5, 1e-14);
   EXPECT_EQ(contact.statistics().active, 0);
+}
+
+// Nor for a point about to touch: 1e-4 mm above the floor with a trial motion of -2 mm it would
+// touch at r = 5e-5 (below kImmediateTouchFraction = 1e-3), so it is brought into contact at once
+// and the increment re-solved: the whole trial is taken, and the penalty carries the push, with
+// the gap term of eq. (13) closing the 1e-4 mm: dz = (g - beta gap) / (k + beta) (gapScale 1 in
+// the first increment).
+TEST(NodeToSegmentContact, APointAboutToTouchIsInContactAtOnceNotAZeroStep) {
+  NodeToSegmentContact contact(floorScene(0.0), 1.0);
+  const double gap = 1e-4;
+  const Step s = increment(contact, onePoint({3.0, gap}, {0.0, -2.0 * kStiffness}));
+  EXPECT_EQ(s.resolves, 1);
+  EXPECT_DOUBLE_EQ(s.r_min, 1.0) << s.limit;
+  EXPECT_EQ(contact.statistics().active, 1);
+  const double beta = 1e4 * kStiffness;
+  EXPECT_NEAR(s.d.y(), (-2.0 * kStiffness - beta * gap) / (kStiffness + beta), 1e-15);
 }
 
 // r5, stick to slip: pressed with N ~ 100 N, mu = 0.2, a tangential trial load of T = 50 N

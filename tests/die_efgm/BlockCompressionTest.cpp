@@ -25,7 +25,8 @@ namespace {
 
 constexpr double kRadius = 10.0, kHeight = 10.0, kStretch = 0.6;
 
-SceneParameters blockScene(bool confined, bool mooney_rivlin) {
+SceneParameters blockScene(bool confined, bool mooney_rivlin,
+                           DieIntegration integration = DieIntegration::BackgroundCells) {
   SceneParameters scene;
   scene.name = "block";
   DieParameters die;
@@ -38,6 +39,7 @@ SceneParameters blockScene(bool confined, bool mooney_rivlin) {
   else
     die.hypoelastic = HypoelasticMaterial{10.0, 0.49};
   die.container_wall = confined;
+  die.meshfree.integration = integration;
   scene.die = die;
   return scene;
 }
@@ -108,16 +110,18 @@ double closedForm(bool confined, bool mooney_rivlin, double stretch = kStretch) 
   return hypoelasticForce(confined, 10.0, 0.49, stretch);
 }
 
-void checkBlock(bool confined, bool mooney_rivlin) {
-  DieModel die(blockScene(confined, mooney_rivlin));
+void checkBlock(bool confined, bool mooney_rivlin,
+                DieIntegration integration = DieIntegration::BackgroundCells) {
+  DieModel die(blockScene(confined, mooney_rivlin, integration));
   int increments = 0;
   const double force = compress(die, {1.0 - kStretch}, &increments).back();
   const double reference = closedForm(confined, mooney_rivlin);
   const Summary s = die.summary();
   std::printf(
-      "[ measured ] block %s %s: piston force %.6g N, closed form %.6g N, error %.2e, "
+      "[ measured ] block %s %s%s: piston force %.6g N, closed form %.6g N, error %.2e, "
       "%d increments, residual_norm %.1e\n",
-      mooney_rivlin ? "Mooney-Rivlin" : "hypoelastic", confined ? "confined" : "uniaxial", force,
+      mooney_rivlin ? "Mooney-Rivlin" : "hypoelastic", confined ? "confined" : "uniaxial",
+      integration == DieIntegration::StabilizedNodal ? " (nodal integration)" : "", force,
       reference, force / reference - 1.0, increments, s.at("residual_norm"));
   EXPECT_NEAR(die.stroke(), (1 - kStretch) * kHeight, 1e-12);
   EXPECT_LT(std::abs(force / reference - 1.0), 0.01);
@@ -134,6 +138,16 @@ TEST(BlockCompression, MooneyRivlinUniaxial) {
 }
 TEST(BlockCompression, MooneyRivlinConfined) {
   checkBlock(true, true);
+}
+// The same closed forms with stabilized conforming nodal integration (one volume per node).
+TEST(BlockCompression, MooneyRivlinUniaxialNodalIntegration) {
+  checkBlock(false, true, DieIntegration::StabilizedNodal);
+}
+TEST(BlockCompression, MooneyRivlinConfinedNodalIntegration) {
+  checkBlock(true, true, DieIntegration::StabilizedNodal);
+}
+TEST(BlockCompression, HypoelasticUniaxialNodalIntegration) {
+  checkBlock(false, false, DieIntegration::StabilizedNodal);
 }
 
 // SCENES.md: how far a hypoelastic die's uniaxial-compression curve lies from the Mooney-Rivlin

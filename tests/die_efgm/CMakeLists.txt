@@ -4,6 +4,7 @@ add_executable(test_die_efgm
   DieModelTest.cpp
   GalerkinPatchTest.cpp
   LameCylinderTest.cpp
+  StabilizedNodalQuadratureTest.cpp
   MaterialLawTest.cpp
   MlsShapeFunctionsTest.cpp
   RigidRotationTest.cpp

@@ -28,13 +28,15 @@ struct LameResult {
 };
 
 LameResult solveLame(double nu, int nodes_radial, double perturbation, bool projection = true,
-                     int order = 3, int intervals = 1) {
+                     int order = 3, int intervals = 1,
+                     DieIntegration integration = DieIntegration::BackgroundCells) {
   const double a = 5.0, b = 10.0, length = 2.5, E = 10.0, p = 1e-3;
   const int nodes_axial = (nodes_radial - 1) / 2 + 1;
   MeshfreeParameters mp;
   mp.volumetric_projection = projection;
   mp.gauss_order = order;
   mp.cell_intervals = intervals;
+  mp.integration = integration;
   DieMaterial material;
   material.hypoelastic = HypoelasticMaterial{E, nu};
   CloudPerturbation cp;
@@ -52,14 +54,31 @@ LameResult solveLame(double nu, int nodes_radial, double perturbation, bool proj
 
   const Eigen::Vector2d bore(a, 0.5 * length);
   const double u = body.displacementAt(body.shapeFunctions().evaluate(bore, false, "bore"))(0);
-  const int cells_r = (nodes_radial - 1) / intervals, cells_z = (nodes_axial - 1) / intervals;
-  const int cz = std::min(cells_z - 1, int(0.5 * cells_z));
-  const Eigen::Matrix3d eps = body.smallStrainAt(bore, cz * cells_r);
   const HypoelasticJaumann law(HypoelasticMaterial{E, nu});
-  const double hoop = law.elasticResponse(eps)(2, 2);
+  double hoop = 0, hoop_radius = a;
+  if (integration == DieIntegration::StabilizedNodal) {
+    // The recovered stress of the node halfway through the wall, at the radius the recovery
+    // applies to (the node itself on the regular cloud).
+    const auto recovered =
+        body.recoveredStress(body.cloud().index((nodes_radial - 1) / 2, (nodes_axial - 1) / 2));
+    hoop = recovered.sigma(2, 2);
+    hoop_radius = recovered.at(0);
+    // The bore node: its own point and its recovered stress (printed, not asserted).
+    const int bore_node = body.cloud().index(0, (nodes_axial - 1) / 2);
+    const MaterialPoint& own = body.points()[size_t(bore_node)];
+    const auto at_bore = body.recoveredStress(bore_node);
+    auto exactHoop = [&](double r) { return p * a * a * (1 + b * b / (r * r)) / (b * b - a * a); };
+    std::printf("[ measured ] bore node hoop stress error: own point %.2e, recovered %.2e\n",
+                std::abs(own.sigma(2, 2) / exactHoop(own.X(0)) - 1),
+                std::abs(at_bore.sigma(2, 2) / exactHoop(at_bore.at(0)) - 1));
+  } else {
+    const int cells_r = (nodes_radial - 1) / intervals, cells_z = (nodes_axial - 1) / intervals;
+    const int cz = std::min(cells_z - 1, int(0.5 * cells_z));
+    hoop = law.elasticResponse(body.smallStrainAt(bore, cz * cells_r))(2, 2);
+  }
 
   const double u_exact = p * a * (1 + nu) * ((1 - 2 * nu) * a * a + b * b) / (E * (b * b - a * a));
-  const double hoop_exact = p * (a * a + b * b) / (b * b - a * a);
+  const double hoop_exact = p * a * a * (1 + b * b / (hoop_radius * hoop_radius)) / (b * b - a * a);
   double profile = 0;
   for (int k = 0; k <= 50; ++k) {
     const double r = a + (b - a) * k / 50.0;
@@ -85,6 +104,32 @@ TEST(LameCylinder, BoreDisplacementAndHoopStressWithoutLocking) {
           perturbation, nu, r.displacement_error, r.hoop_error);
       EXPECT_LT(r.displacement_error, tolerance) << "nu " << nu << " perturbation " << perturbation;
       EXPECT_LT(r.hoop_error, tolerance) << "nu " << nu << " perturbation " << perturbation;
+    }
+  }
+}
+
+// Stabilized conforming nodal integration (one point per node, no projection needed: each
+// node's smoothing cell is its own volume). Asserted: the bore displacement within the same
+// bounds (1 %, 2 % at nu = 0.4999) for every nu, so it does not lock; and the hoop stress,
+// recovered (AxisymmetricEfgBody::recoveredStress) at the node halfway through the wall against
+// the closed form at the radius the recovery applies to, within 1 % for nu <= 0.49. Printed, not
+// asserted: the stress for nu >= 0.499, where the pressure of nodal integration drifts with the
+// bulk modulus (halfway 1.4 % at 0.499 and 14 % at 0.4999; at the bore node up to 41 %), a known
+// weakness of one volume per node (docs/validation-die.md). Background cells keep those stresses
+// within 1 % (the test above).
+TEST(LameCylinder, NodalIntegrationWithoutLocking) {
+  for (double perturbation : {0.0, 0.3}) {
+    for (double nu : {0.3, 0.49, 0.499, 0.4999}) {
+      const double tolerance = nu > 0.4995 ? 0.02 : 0.01;
+      const LameResult r =
+          solveLame(nu, 41, perturbation, true, 3, 1, DieIntegration::StabilizedNodal);
+      std::printf(
+          "[ measured ] Lame 41x21 nodal integration, perturbation %.1f, nu %.4f: u(a) error "
+          "%.2e, sigma_tt error %.2e (halfway)\n",
+          perturbation, nu, r.displacement_error, r.hoop_error);
+      EXPECT_LT(r.displacement_error, tolerance) << "nu " << nu << " perturbation " << perturbation;
+      if (nu <= 0.49)
+        EXPECT_LT(r.hoop_error, 0.01) << "nu " << nu << " perturbation " << perturbation;
     }
   }
 }
