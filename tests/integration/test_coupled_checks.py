@@ -95,11 +95,13 @@ class CoarseSceneA(CoupledChecks, unittest.TestCase):
     def test_equilibrium_drift_stays_below_one_percent_from_h_4(self):
         self.assertEqual(self.drift_violations(4.0), [])
 
-    # Known gap (coupled-runs issue asks for < 1 % through the whole run): between h = 2 and
-    # 3.6, while the clamp's plastic hinge forms point by point (r1 steps of 1e-4), the sheet's
-    # out-of-balance force reaches 1.0-1.5 % of its external force (30-80 N). Scaling the
-    # correction by the committed r_min clamped at 0.002 instead of 0.02 over-corrects and is
-    # worse (5.8 %, twice the increments). When this passes, drop the decorator.
+    # Known gap (coupled-runs issue asks for < 1 % through the whole run): between h = 2 and 3,
+    # while the clamp's plastic hinge forms point by point (r1 steps), the sheet's out-of-balance
+    # force reaches 3.1 % of its external force (a few kN then). It is the linearisation error of
+    # the static-explicit step: with r2 = 0.002 (nodal-integration die) 16 % from h = 2 and 1.1 %
+    # from h = 4, with the scene's 0.001 3.1 % and 0.38 %. Scaling the correction by the committed
+    # r_min clamped at 0.002 instead of 0.02 over-corrects and is worse (measured with the
+    # background-cell die: 5.8 %, twice the increments). When this passes, drop the decorator.
     @unittest.expectedFailure
     def test_equilibrium_drift_stays_below_one_percent_from_h_2(self):
         self.assertEqual(self.drift_violations(2.0), [])
@@ -151,12 +153,13 @@ class Sensitivity(unittest.TestCase):
 
     def test_halving_r2_changes_the_pole_thickness_by_less_than_one_percent(self):
         base = self.pole_thickness("base", self.text)
-        halved = re.sub(r"strain_increment_limit: 0\.002", "strain_increment_limit: 0.001",
-                        self.text)
-        self.assertEqual(halved.count("strain_increment_limit: 0.001"), 2)
+        values = re.findall(r"strain_increment_limit: ([0-9.e-]+)", self.text)
+        self.assertEqual(len(values), 2)  # the sheet's and the die's
+        halved = re.sub(r"strain_increment_limit: ([0-9.e-]+)",
+                        lambda m: "strain_increment_limit: %g" % (float(m.group(1)) / 2), self.text)
         t = self.pole_thickness("r2_halved", halved)
-        print("pole thickness at h = 8: r2 0.002 %.6f, 0.001 %.6f (%+.3f %%)"
-              % (base, t, 100 * (t / base - 1)))
+        print("pole thickness at h = 8: r2 %s %.6f, halved %.6f (%+.3f %%)"
+              % (values[0], base, t, 100 * (t / base - 1)))
         self.assertLess(abs(t / base - 1), 0.01)
 
     def test_penalty_factors_do_not_change_the_answer(self):

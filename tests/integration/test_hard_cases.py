@@ -116,13 +116,23 @@ class H5SoftDie(HardCase, unittest.TestCase):
 
 
 class H6QuarterResolution(HardCase, unittest.TestCase):
-    """The quarter-resolution case runs as it is, to its own h = 30 (~10 s). Outcome measured:
-    it stops at h = 29.22 (increment 2159) with r_min below min_step_fraction, the die crushed
-    in its corner cell (smallest det F 0.13): the diagnostic must say so and name the
-    increment of the last history row + 1."""
+    """The quarter-resolution case runs as it is, to its own h = 30: with the nodal-integration
+    die it must reach it, landing exactly (the outcome measured: 30 in about 10 s)."""
     name = "h6_quarter_resolution"
 
     def prepare(self, scene):
+        return scene
+
+
+class H6QuarterResolutionBackgroundCells(HardCase, unittest.TestCase):
+    """The same case with the background-cell die: it stops at h = 29.22 (increment 2159) with
+    r_min below min_step_fraction, the die crushed in its corner cell (smallest det F 0.13).
+    The diagnostic must say so and name the increment of the last history row + 1."""
+    name = "h6_quarter_resolution"
+
+    def prepare(self, scene):
+        scene.name = "h6_quarter_resolution_background_cells"
+        scene.die.meshfree.integration = scene.die.meshfree.BACKGROUND_CELLS
         return scene
 
     def test_outcome(self):
