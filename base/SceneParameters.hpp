@@ -72,6 +72,10 @@ struct SheetParameters {
   // Step-limit values (R-minimum, paper section 3.3).
   double strain_increment_limit = 0.002;       // r2, [1e-6, 0.1]
   double rotation_increment_limit_deg = 0.5;   // r3 [degree], [1e-3, 10]
+  // r1 is reported as at least this fraction of the trial, [0, 0.1]; 0 (default) is the paper's
+  // exact landing on the yield surface. The stress update splits a point that yields inside the
+  // step exactly anyway; only the tangent is elastic for the rest of the step.
+  double yield_step_floor = 0;
   // Further supports: DOFs driven by the stroke (see PrescribedDisplacement).
   std::vector<PrescribedDisplacement> prescribed;
   // false: the plane-strain limit of the same element (radius -> infinity, unit width, no hoop

@@ -187,6 +187,7 @@ SheetParameters readSheet(const SceneReader& in, const Node& node) {
   s.strain_increment_limit = in.number(node, "strain_increment_limit", {1e-6, 0.1}, s.strain_increment_limit);
   s.rotation_increment_limit_deg =
       in.number(node, "rotation_increment_limit_deg", {1e-3, 10}, s.rotation_increment_limit_deg);
+  s.yield_step_floor = in.number(node, "yield_step_floor", {0, 0.1}, s.yield_step_floor);
   return s;
 }
 

@@ -177,7 +177,8 @@ std::vector<StepLimit> SheetBody::stepLimits(const Eigen::VectorXd& dq) const {
         strain_at = centre;
       }
       if (!s.plastic) {
-        const double r = material_.yieldFraction(s, material_.elasticMatrix() * de);
+        const double r = std::max(p_.yield_step_floor,
+                                  material_.yieldFraction(s, material_.elasticMatrix() * de));
         if (r < r1.value) r1 = {r, "r1", place(e, k), centre};
       }
     }

@@ -44,6 +44,46 @@ TEST(SheetStepLimits, R1LandsTheFirstPointOnTheYieldSurface) {
   EXPECT_LT(std::abs(closest), 1e-6);
 }
 
+// yield_step_floor: r1 is reported as at least the floor. With a trial pole rise of 5 mm (exact
+// r1 about 0.085), committing a step of twice the exact r1
+// then takes the first points through the yield surface inside the step: the update splits them
+// there exactly, so after the commit no point lies outside the surface (max f / sigma_y <= 1e-6,
+// as for the exact landing) and some are plastic.
+TEST(SheetStepLimits, R1FloorStepsThroughTheYieldSurfaceWithoutLeavingIt) {
+  double exact = 0;
+  {
+    SheetModel model(test::al1060Scene(FollowerPressureControl::PoleRise));
+    IncrementLoad load;
+    load.increment = 1;
+    load.control_increment = 5.0;
+    model.condense(load);
+    exact = limitOf(model.recover(Eigen::VectorXd()), "r1").value;
+  }
+  SceneParameters scene = test::al1060Scene(FollowerPressureControl::PoleRise);
+  scene.sheet->yield_step_floor = 2 * exact;
+  SheetModel model(scene);
+  IncrementLoad load;
+  load.increment = 1;
+  load.control_increment = 5.0;
+  model.condense(load);
+  const Recovery rec = model.recover(Eigen::VectorXd());
+  const StepLimit& r1 = limitOf(rec, "r1");
+  EXPECT_DOUBLE_EQ(r1.value, 2 * exact);
+  model.commit(r1.value);
+  const auto& law = model.body().material();
+  double worst = -1e9;
+  int plastic = 0;
+  for (const SheetElement& el : model.body().elements())
+    for (const MaterialPointState& s : el.points) {
+      worst = std::max(worst, law.yieldFunction(s) / law.hardening().yieldStress(s.epsp));
+      plastic += s.epsp > 0;
+    }
+  std::printf("r1 exact %.6f, floor %.6f: max f/sigma_y after commit %.2e, %d plastic points\n",
+              exact, 2 * exact, worst, plastic);
+  EXPECT_LT(worst, 1e-6);
+  EXPECT_GT(plastic, 0);
+}
+
 // r2 and r3: the committed increment at r = r2 (r3) has its largest equivalent strain increment
 // (rotation increment) equal to the limit; the rotation limit is in degrees (0.5 by default).
 // Reference: the limit values; tolerance 1 % (linearised trial against the committed state).
