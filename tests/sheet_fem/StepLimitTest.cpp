@@ -18,66 +18,61 @@ const StepLimit& limitOf(const Recovery& rec, const std::string& kind) {
   return none;
 }
 
+// The first trial of a pole-rise controlled model and its limits.
+Recovery firstTrial(SheetModel& model, double pole_rise) {
+  IncrementLoad load;
+  load.increment = 1;
+  load.control_increment = pole_rise;
+  model.condense(load);
+  return model.recover(Eigen::VectorXd());
+}
+
+// max f / sigma_y over the points, and how many have yielded.
+double largestYieldRatio(const SheetModel& model, int* plastic = nullptr) {
+  const auto& law = model.body().material();
+  double worst = -1e9;
+  for (const SheetElement& el : model.body().elements())
+    for (const MaterialPointState& s : el.points) {
+      worst = std::max(worst, law.yieldFunction(s) / law.hardening().yieldStress(s.epsp));
+      if (plastic) *plastic += s.epsp > 0;
+    }
+  return worst;
+}
+
 // r1: committing exactly r1 of the first (elastic) trial increment brings the first point onto
 // the yield surface: reference the yield condition, tolerance 1e-6 sigma_y (the trial is linear,
 // the committed strains are exact, so the landing is off by O(r1 dq)^2). The limit names its
 // element and thickness point.
 TEST(SheetStepLimits, R1LandsTheFirstPointOnTheYieldSurface) {
   SheetModel model(test::al1060Scene(FollowerPressureControl::PoleRise));
-  IncrementLoad load;
-  load.increment = 1;
-  load.control_increment = 0.5;
-  model.condense(load);
-  const Recovery rec = model.recover(Eigen::VectorXd());
+  const Recovery rec = firstTrial(model, 0.5);
   const StepLimit& r1 = limitOf(rec, "r1");
   ASSERT_LT(r1.value, 1.0);
   EXPECT_NE(r1.where.find("element"), std::string::npos);
   EXPECT_NE(r1.where.find("thickness point"), std::string::npos);
   model.commit(r1.value);
-  const auto& law = model.body().material();
-  double closest = -1e9;
-  for (const SheetElement& el : model.body().elements())
-    for (const MaterialPointState& s : el.points)
-      closest = std::max(closest, law.yieldFunction(s) / law.hardening().yieldStress(s.epsp));
+  const double closest = largestYieldRatio(model);
   std::printf("r1 = %.6f at %s: max f/sigma_y after commit = %.2e\n", r1.value, r1.where.c_str(),
               closest);
   EXPECT_LT(std::abs(closest), 1e-6);
 }
 
 // yield_step_floor: r1 is reported as at least the floor. With a trial pole rise of 5 mm (exact
-// r1 about 0.085), committing a step of twice the exact r1
-// then takes the first points through the yield surface inside the step: the update splits them
-// there exactly, so after the commit no point lies outside the surface (max f / sigma_y <= 1e-6,
-// as for the exact landing) and some are plastic.
+// r1 about 0.085), committing a step of twice the exact r1 takes the first points through the
+// yield surface inside the step: the update splits them there exactly, so after the commit no
+// point lies outside the surface (max f / sigma_y <= 1e-6, as for the exact landing) and some
+// are plastic.
 TEST(SheetStepLimits, R1FloorStepsThroughTheYieldSurfaceWithoutLeavingIt) {
-  double exact = 0;
-  {
-    SheetModel model(test::al1060Scene(FollowerPressureControl::PoleRise));
-    IncrementLoad load;
-    load.increment = 1;
-    load.control_increment = 5.0;
-    model.condense(load);
-    exact = limitOf(model.recover(Eigen::VectorXd()), "r1").value;
-  }
+  SheetModel exact_model(test::al1060Scene(FollowerPressureControl::PoleRise));
+  const double exact = limitOf(firstTrial(exact_model, 5.0), "r1").value;
   SceneParameters scene = test::al1060Scene(FollowerPressureControl::PoleRise);
   scene.sheet->yield_step_floor = 2 * exact;
   SheetModel model(scene);
-  IncrementLoad load;
-  load.increment = 1;
-  load.control_increment = 5.0;
-  model.condense(load);
-  const Recovery rec = model.recover(Eigen::VectorXd());
-  const StepLimit& r1 = limitOf(rec, "r1");
-  EXPECT_DOUBLE_EQ(r1.value, 2 * exact);
-  model.commit(r1.value);
-  const auto& law = model.body().material();
-  double worst = -1e9;
+  const Recovery rec = firstTrial(model, 5.0);
+  EXPECT_DOUBLE_EQ(limitOf(rec, "r1").value, 2 * exact);
+  model.commit(2 * exact);
   int plastic = 0;
-  for (const SheetElement& el : model.body().elements())
-    for (const MaterialPointState& s : el.points) {
-      worst = std::max(worst, law.yieldFunction(s) / law.hardening().yieldStress(s.epsp));
-      plastic += s.epsp > 0;
-    }
+  const double worst = largestYieldRatio(model, &plastic);
   std::printf("r1 exact %.6f, floor %.6f: max f/sigma_y after commit %.2e, %d plastic points\n",
               exact, 2 * exact, worst, plastic);
   EXPECT_LT(worst, 1e-6);
