@@ -328,18 +328,29 @@ void Coupler::progress(const StepDecision& decision, bool final) {
   std::fflush(stderr);
 }
 
-void Coupler::abortAll(const std::string& reason) noexcept {
+void Coupler::abortAll(const std::string& reason, const std::string& output_tag) noexcept {
   auto tell = [&](Peer& peer) {
     if (!peer.channel) return;
     try {
       wire::Envelope abort;
       abort.mutable_abort()->set_reason(reason);
+      abort.mutable_abort()->set_output_tag(output_tag);
       peer.channel->send(abort, increment_);
     } catch (...) {
     }
   };
   for (auto& peer : peers_) tell(peer);
   for (auto& [role, peer] : admitted_) tell(peer);  // admitted while others were still missing
+  if (output_tag.empty() || peers_.empty()) return;
+  try {
+    std::vector<std::string> roles;
+    for (const auto& peer : peers_) roles.push_back(peer.role);
+    double time = double(increment_);
+    for (const char* key : {"h", "stroke"})
+      if (const auto it = merged_.find(key); it != merged_.end()) time = it->second;
+    paraview_->add(time, roles, output_tag);
+  } catch (...) {
+  }
 }
 
 void Coupler::writeRecord(bool completed, const std::string& end_reason) const {

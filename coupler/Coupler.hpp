@@ -45,7 +45,10 @@ class Coupler {
   // Runs increments to the end condition; returns the number of committed increments.
   long run();
   // Best effort: tell every participant the run stops, with why.
-  void abortAll(const std::string& reason) noexcept;
+  // Tells every participant the run stops. A non-empty output_tag (a numerical stop: the
+  // participants are alive and hold their last committed state) asks each to write that state
+  // under the tag first, and enters it in the ParaView collection.
+  void abortAll(const std::string& reason, const std::string& output_tag = "") noexcept;
   // Writes run.json (also after a failure, with completed = false).
   void writeRecord(bool completed, const std::string& end_reason) const;
 

@@ -158,7 +158,10 @@ int main(int argc, char** argv) {
       message = "at increment " + std::to_string(coupler->increment()) + ": " + message;
     std::cerr << "\nflexdie-coupler: error " << message << std::endl;
     if (coupler) {
-      coupler->abortAll(e.what());  // the receiver names the increment itself
+      // A numerical stop leaves the participants alive with their last committed state: they
+      // write it (tag "stop") before they exit. The receiver names the increment itself.
+      coupler->abortAll(e.what(),
+                        dynamic_cast<const NumericalBreakdown*>(&e) ? "stop" : "");
       coupler->writeRecord(false, message);
     }
     launcher.waitAll(3.0);

@@ -19,9 +19,20 @@ ParticipantClient::ParticipantClient(Channel& channel, std::string run_id, doubl
 
 wire::Envelope ParticipantClient::expect(wire::Envelope::BodyCase body, const char* what) {
   wire::Envelope e = channel_.receive(timeout_s_);
-  if (e.has_abort())
+  if (e.has_abort()) {
+    if (!e.abort().output_tag().empty() && participant_) {
+      try {  // the last committed state, for the diagnosis of the stop
+        participant_->writeOutput({e.abort().output_tag(), output_folder_});
+      } catch (const std::exception& failure) {
+        throw UserError("the coupler aborted the run at increment " +
+                        std::to_string(e.increment()) + ": " + e.abort().reason() +
+                        " (and writing the output of the last committed state failed: " +
+                        failure.what() + ")");
+      }
+    }
     throw UserError("the coupler aborted the run at increment " + std::to_string(e.increment()) +
                     ": " + e.abort().reason());
+  }
   if (e.body_case() != body && !(body == wire::Envelope::kBeginIncrement && e.has_finish()))
     throw UserError("protocol error at increment " + std::to_string(increment_) + ": expected " +
                     what + " from the coupler, got message type " +
@@ -50,6 +61,7 @@ std::string ParticipantClient::connect(const CoupledParticipant& participant) {
 }
 
 long ParticipantClient::exchange(CoupledParticipant& participant) {
+  participant_ = &participant;
   try {
     double assembly_s = -1;
     for (;;) {

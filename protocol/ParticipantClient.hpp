@@ -4,7 +4,8 @@
 //               Commit -> Committed (+ outputs), until Finish
 //   close()     nothing more is sent; the channel may be destroyed.
 // A failure inside the solver (NumericalBreakdown, UserError) is sent to the coupler as Abort
-// with its text before it propagates, so the whole run stops with the diagnostic.
+// with its text before it propagates, so the whole run stops with the diagnostic. An Abort from
+// the coupler with an output tag (a numerical stop) first writes the last committed state.
 #pragma once
 
 #include <string>
@@ -34,6 +35,7 @@ class ParticipantClient {
   double timeout_s_;
   std::string output_folder_;
   long increment_ = 0;
+  CoupledParticipant* participant_ = nullptr;  // during exchange()
 };
 
 }  // namespace flexdie

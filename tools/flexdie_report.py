@@ -5,7 +5,8 @@ history.csv, run.json, profile_<tag>.csv (sheet), die_<tag>.csv (die).
     /usr/bin/python3 tools/flexdie_report.py out/al1060_elastic_die
 
 Writes history.png (h and piston force against stroke, or pressure against h), profiles.png
-(thickness and strains against the initial radius at every reported height), die.png (the die
+(thickness and strains against the initial radius at every reported height and, for a run
+stopped by a numerical diagnostic, at its last committed state, profile_stop.csv), die.png (the die
 cloud, undeformed and deformed, coloured by equivalent strain) and report.md. The coupler runs it
 at the end of a scene with `output { plots: true }`.
 """
@@ -98,6 +99,12 @@ def main(folder):
     profiles = sorted((tag_height(p, "profile"), read(p))
                       for p in glob.glob(os.path.join(folder, "profile_h*.csv")))
     dies = sorted((tag_height(p, "die"), p) for p in glob.glob(os.path.join(folder, "die_h*.csv")))
+    # A run stopped by a numerical diagnostic leaves its last committed state under "stop".
+    stop_h = float(history[-1]["h"]) if history and history[-1].get("h", "") != "" else None
+    if stop_h is not None and os.path.exists(os.path.join(folder, "profile_stop.csv")):
+        profiles.append((stop_h, read(os.path.join(folder, "profile_stop.csv"))))
+    if stop_h is not None and os.path.exists(os.path.join(folder, "die_stop.csv")):
+        dies.append((stop_h, os.path.join(folder, "die_stop.csv")))
     plot_history(folder, history)
     images = ["history.png"]
     if profiles:

@@ -143,6 +143,18 @@ class H6QuarterResolutionBackgroundCells(HardCase, unittest.TestCase):
         self.assertGreater(float(self.rows[-1]["h"]), 25.0)
         self.assertLess(float(self.rows[-1]["die_min_jacobian"]), 0.25)
 
+    def test_the_last_committed_state_is_written_at_the_stop(self):
+        """Both participants write their last committed state under the tag "stop": the sheet's
+        profile there must be the state of the last history row (pole thickness to 1e-9)."""
+        out = os.path.join(self.folder, self.scene.name)
+        with open(os.path.join(out, "profile_stop.csv")) as f:
+            profile = list(csv.DictReader(f))
+        self.assertAlmostEqual(float(profile[0]["t"]), float(self.rows[-1]["pole_thickness"]),
+                               delta=1e-9)
+        with open(os.path.join(out, "die_stop.csv")) as f:
+            die = list(csv.DictReader(f))
+        self.assertEqual(len(die), self.scene.die.nodes_radial * self.scene.die.nodes_axial)
+
 
 class H6FourTimesResolution(HardCase, unittest.TestCase):
     name = "h6_4x_resolution"
