@@ -103,7 +103,9 @@ struct MeshfreeParameters {
   // domain of the volumetric strain is one cell).
   int cell_intervals = 1;
   // Nodal integration only: the stabilization of the smoothed gradients against the
-  // nodal-spacing modes, alpha in c = alpha (G + |p|) (die_efgm/AxisymmetricEfgBody.hpp), [0, 10].
+  // nodal-spacing modes, alpha in c = alpha (G + |p|) (AxisymmetricEfgBody::stabilizationModulus),
+  // [0, 10]. Background cells ignore it, as nodal integration ignores cell_intervals and
+  // DieParameters::strain_increment_cell_mean (each point is its own cell).
   double nodal_stabilization = 1.0;
 };
 

@@ -224,7 +224,9 @@ int NodeToSegmentContact::evaluate(const Eigen::VectorXd& d) {
     c.dgap_t = c.tangent.dot(rel);
     c.dlambda_n = c.dlambda_t = 0;
     if (!active(c)) {
-      if (c.candidate && c.flips < 3 && c.gap > 0 && c.gap + c.dgap_n < 0 &&
+      // Once per increment (flips == 0): a point brought in and pulled away again in the
+      // re-solve is left free with its r4, not switched back and forth into the chatter hold.
+      if (c.candidate && c.flips == 0 && c.gap > 0 && c.gap + c.dgap_n < 0 &&
           c.gap < kImmediateTouchFraction * -c.dgap_n) {
         switchState(
             c, pair_parameters_[c.pair].friction > 0 ? ContactState::Stick : ContactState::Slip);

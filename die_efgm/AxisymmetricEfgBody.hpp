@@ -15,6 +15,10 @@
 // (Chen, Pan, Wu et al. 1996), suited to rubber (no material separation); the support
 // neighbourhoods never change, so the run stays valid as long as J > 0 everywhere (checked).
 //
+// Integration: background-cell Gauss points (below), or stabilized conforming nodal integration
+// (StabilizedNodalQuadrature: one point per node with smoothed gradients, each its own
+// projection domain, and a sub-cell stabilization, stabilizationModulus / addStabilization).
+//
 // Locking remedy (MeshfreeParameters::volumetric_projection): the volumetric part of the strain
 // increment is projected onto a constant per background cell (B-bar / mean dilatation, Hughes
 // 1980; for Mooney-Rivlin the F-bar form F~ = (Jcell / J)^{1/3} F with Jcell the cell's volume
@@ -98,9 +102,11 @@ class AxisymmetricEfgBody {
   // Nodal integration: the Cauchy stress at a node recovered from its own and its grid
   // neighbours' points with the weights (1 2 1) x (1 2 1). Nodal integration of a nearly
   // incompressible solid carries a pressure checkerboard at the nodal spacing (one volume
-  // constraint per node, the Q1/P0 pattern; docs/validation-die.md); this filter removes that
-  // mode exactly and keeps a linear stress field exact at the same-weighted mean of the points'
-  // reference positions (`at`; the node itself inside a regular grid). Output only.
+  // constraint per node, the Q1/P0 pattern; docs/validation-die.md). The filter removes that mode
+  // at interior and side nodes (about 1/9 of it remains at the four corners) and keeps a linear
+  // stress field exact at `at`, the same-weighted mean of the points' reference positions: the
+  // node itself inside a regular grid, h/2 inside at a side node (the output writes it at the
+  // node). Output only.
   struct RecoveredStress {
     Eigen::Matrix3d sigma;
     Eigen::Vector2d at;
@@ -122,7 +128,8 @@ class AxisymmetricEfgBody {
 
   // Tangent K at the committed state, including the penalties; pattern fixed at construction.
   const Eigen::SparseMatrix<double>& assembleTangent(long increment);
-  // sum_q Bbar^T sigma dv at the committed state.
+  // sum_q Bbar^T sigma dv at the committed state, plus (nodal integration) the accumulated
+  // stabilization force.
   Eigen::VectorXd internalForce() const;
   // sum_p alpha w Phi^T (target + target_increment - u_c) over all constraints.
   Eigen::VectorXd penaltyForce(const std::vector<double>& target_increments) const;
@@ -140,7 +147,8 @@ class AxisymmetricEfgBody {
   // Sparse map from nodal parameters to the physical displacements at the points (2m x 2N).
   Eigen::SparseMatrix<double> displacementMap(const std::vector<ShapeValues>& shapes) const;
   // Small-strain tensor (r, z, theta) at reference point X from the total nodal parameters, with
-  // the volumetric part replaced by its mean over `cell` when the projection is on.
+  // the volumetric part replaced by its mean over `cell` (a background cell; with nodal
+  // integration a node's single point) when the projection is on.
   Eigen::Matrix3d smallStrainAt(const Eigen::Vector2d& X, int cell) const;
 
  private:

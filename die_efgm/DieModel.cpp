@@ -183,8 +183,10 @@ Recovery DieModel::recover(const Eigen::VectorXd& interface_increment) {
   r2.value = measure.largest > 0 ? parameters_.strain_increment_limit / measure.largest : 1e30;
   if (measure.point >= 0) {
     const MaterialPoint& p = body_->points()[measure.point];
-    r2.where = "die material point " + std::to_string(measure.point) + " (cell " +
-               std::to_string(p.cell) + ")";
+    r2.where = body_->nodalIntegration()
+                   ? "die node " + std::to_string(measure.point) + " (its nodal integration point)"
+                   : "die material point " + std::to_string(measure.point) + " (cell " +
+                         std::to_string(p.cell) + ")";
     r2.location = p.X + body_->displacementAt(p.shape);
   }
   recovery.limits.push_back(r2);

@@ -54,9 +54,12 @@ std::vector<std::vector<Eigen::Vector2d>> StabilizedNodalQuadrature::smoothingSu
     const int ia = i + di[k], ja = j + dj[k], ib = i + di[k + 1], jb = j + dj[k + 1];
     const int ic = i + di[k] + di[k + 1], jc = j + dj[k] + dj[k + 1];
     if (!(inside(ia, ja) && inside(ib, jb) && inside(ic, jc))) continue;
-    quadrants.push_back({x, 0.5 * (x + at(ia, ja)),
-                         0.25 * (x + at(ia, ja) + at(ic, jc) + at(ib, jb)),
-                         0.5 * (x + at(ib, jb))});
+    // The quadrant (node, edge midpoint, grid-cell centroid, edge midpoint), split along the
+    // node-centroid diagonal: a corner node, whose cell is one quadrant, still gets two.
+    const Eigen::Vector2d first = 0.5 * (x + at(ia, ja)), second = 0.5 * (x + at(ib, jb));
+    const Eigen::Vector2d centroid = 0.25 * (x + at(ia, ja) + at(ic, jc) + at(ib, jb));
+    quadrants.push_back({x, first, centroid});
+    quadrants.push_back({x, centroid, second});
   }
   return quadrants;
 }
@@ -124,22 +127,24 @@ StabilizedNodalQuadrature::StabilizedNodalQuadrature(const NodeCloud& cloud,
                                                      int edge_order, bool axisymmetric) {
   if (edge_order < 1 || edge_order > 6)
     throw UserError("die gauss_order must lie in [1, 6], got " + std::to_string(edge_order));
-  const GaussLegendreRule rule(edge_order);
+  // Axisymmetric, the side integrand Phi r is quadratic for a linear Phi: two points at least,
+  // or the smoothed gradient is not exact for linear fields.
+  const GaussLegendreRule rule(axisymmetric ? std::max(2, edge_order) : edge_order);
   points_.reserve(size_t(cloud.size()));
   for (int node = 0; node < cloud.size(); ++node) {
     const std::string where = "smoothing cell of die node " + std::to_string(node);
     const PolygonSmoothing cell =
         smooth(smoothingCell(cloud, node), shapes, rule, axisymmetric, where);
-    std::vector<PolygonSmoothing> quadrants;
+    std::vector<PolygonSmoothing> subcells;
     for (const auto& q : smoothingSubcells(cloud, node))
-      quadrants.push_back(smooth(q, shapes, rule, axisymmetric, where + " (a quadrant)"));
+      subcells.push_back(smooth(q, shapes, rule, axisymmetric, where + " (a sub-cell)"));
     std::vector<int> nodes;
     auto collect = [&nodes](const PolygonSmoothing& p) {
       for (const auto& [other, f] : p.flux) nodes.push_back(other);
       for (const auto& [other, v] : p.phi) nodes.push_back(other);
     };
     collect(cell);
-    for (const auto& q : quadrants) collect(q);
+    for (const auto& q : subcells) collect(q);
     std::sort(nodes.begin(), nodes.end());
     nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
 
@@ -158,7 +163,7 @@ StabilizedNodalQuadrature::StabilizedNodalQuadrature(const NodeCloud& cloud,
       p.shape.dphi_dr(m) = g(0);
       p.shape.dphi_dz(m) = g(1);
     }
-    for (const PolygonSmoothing& q : quadrants) {
+    for (const PolygonSmoothing& q : subcells) {
       SmoothingSubcell sub;
       sub.weight = q.area * (axisymmetric ? 2.0 * std::numbers::pi * q.centroid(0) : 1.0);
       sub.difference.resize(2, n);

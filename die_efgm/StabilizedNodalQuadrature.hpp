@@ -12,8 +12,9 @@
 // oint Phi_I n sigma 2 pi r ds exactly (the integration constraint of Chen et al. in its
 // axisymmetric form). Plane strain: G_I = (1 / A_L) oint Phi_I n ds, weight A_L.
 //
-// Each node is its own volume: its Jacobian is the ratio of its smoothing cell's deformed to
-// reference volume, so no pattern of point volumes inside a cell can hide from the energy (the
+// Each node is its own volume: its Jacobian is (exactly for an affine field, approximately
+// otherwise) the ratio of its smoothing cell's deformed to reference volume, so no pattern of
+// point volumes inside a cell can hide from the energy (the
 // intra-cell mode of the background-cell F-bar, docs/validation-coupled.md), and one volume
 // constraint per node against two displacement parameters does not lock.
 #pragma once
@@ -26,9 +27,10 @@
 
 namespace flexdie {
 
-// One quadrant of a smoothing cell (the quadrilateral node, edge midpoint, grid-cell centroid,
-// edge midpoint) with its own smoothed gradient G_s; `difference` holds G_s - G_L over the
-// point's nodes (row 0 d/dr, row 1 d/dz). Zero for every linear field.
+// A sub-cell of a smoothing cell: each quadrant (node, edge midpoint, grid-cell centroid, edge
+// midpoint) split along the node-centroid diagonal into two triangles (two at a corner node,
+// four at a side node, eight inside), with its own smoothed gradient G_s; `difference` holds
+// G_s - G_L over the point's nodes (row 0 d/dr, row 1 d/dz). Zero for every linear field.
 struct SmoothingSubcell {
   double weight = 0;  // reference volume 2 pi rbar_s A_s (axisymmetric) or A_s
   Eigen::Matrix2Xd difference;
@@ -52,7 +54,8 @@ class StabilizedNodalQuadrature {
 
   // The smoothing cell of a node: polygon vertices counter-clockwise (reference).
   static std::vector<Eigen::Vector2d> smoothingCell(const NodeCloud& cloud, int node);
-  // Its quadrants inside the grid, each counter-clockwise (node first).
+  // Its sub-cells (two triangles per quadrant inside the grid), each counter-clockwise, node
+  // first.
   static std::vector<std::vector<Eigen::Vector2d>> smoothingSubcells(const NodeCloud& cloud,
                                                                      int node);
 

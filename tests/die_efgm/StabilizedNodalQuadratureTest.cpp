@@ -10,7 +10,13 @@
 //    the discrete form of a hydrostatic stress is exactly its boundary traction (a Galerkin
 //    patch test the background cells pass only to quadrature accuracy); 1e-10 of the largest term;
 //  - no spurious zero-energy mode: the free body's tangent (no penalties) has exactly the rigid
-//    modes (one, u_z, axisymmetric) below 1e-8 of its largest eigenvalue.
+//    modes (one, u_z, axisymmetric) below 1e-8 of its largest eigenvalue;
+//  - the sub-cell differences G_s - G_L vanish for linear fields (so the stabilization does),
+//    at edge orders 1 and 3 (order 1 is raised to 2 axisymmetric) and on the perturbed cloud,
+//    and every node has at least two sub-cells (a corner node too); 1e-10;
+//  - the tangent is the derivative of the internal force (material, geometric and
+//    stabilization parts) at a deformed, stressed state: for a small non-uniform du,
+//    |f(u + du) - f(u) - K du| <= 1e-3 |K du| (the remainder is O(|du|^2); measured ~1e-6).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -139,6 +145,57 @@ int zeroEnergyModes(DieIntegration integration, int order) {
   for (Eigen::Index i = 0; i < lambda.size(); ++i)
     if (std::abs(lambda(i)) < 1e-8 * lambda.maxCoeff()) ++zero;
   return zero;
+}
+
+TEST(StabilizedNodalQuadrature, SubcellDifferencesVanishForLinearFields) {
+  for (double perturbation : {0.0, 0.3}) {
+    for (int order : {1, 3}) {
+      const RectangleDomain d{0.0, 5.0, 0.0, 4.0};
+      const MeshfreeParameters mp;
+      const NodeCloud cloud(d, 11, 9, 2.0, CloudPerturbation{perturbation, 7});
+      const MlsShapeFunctions shapes(cloud, mp);
+      const StabilizedNodalQuadrature quadrature(cloud, shapes, order, true);
+      double worst = 0;
+      size_t fewest = 100;
+      for (const NodalIntegrationPoint& p : quadrature.points()) {
+        Eigen::Matrix2Xd U(2, p.shape.nodes.size());
+        for (size_t m = 0; m < p.shape.nodes.size(); ++m) {
+          const Eigen::Vector2d x = cloud.position(p.shape.nodes[m]);
+          U.col(Eigen::Index(m)) << 0.3 - 0.7 * x(0) + 0.2 * x(1), 0.1 + 0.5 * x(0) - 0.4 * x(1);
+        }
+        for (const SmoothingSubcell& sub : p.subcells)
+          worst = std::max(worst, (U * sub.difference.transpose()).norm());
+        fewest = std::min(fewest, p.subcells.size());
+      }
+      EXPECT_LT(worst, 1e-10) << "perturbation " << perturbation << " order " << order;
+      EXPECT_GE(fewest, 2u);
+    }
+  }
+}
+
+TEST(StabilizedNodalQuadrature, TangentIsTheDerivativeOfTheInternalForce) {
+  MeshfreeParameters mp;
+  mp.integration = DieIntegration::StabilizedNodal;
+  DieMaterial material;
+  material.mooney_rivlin = MooneyRivlinMaterial{1.0, 0.2, 60.0};
+  AxisymmetricEfgBody body(RectangleDomain{0.0, 5.0, 0.0, 4.0}, 7, 6, mp,
+                           CloudPerturbation{0.2, 3}, material);
+  // A deformed, stressed state: a non-uniform compression, in ten increments.
+  Eigen::VectorXd u(body.dofCount());
+  for (int node = 0; node < body.cloud().size(); ++node) {
+    const Eigen::Vector2d x = body.cloud().position(node);
+    u.segment<2>(2 * node) << 0.01 * x(0) * std::sin(x(1)), -0.03 * x(1) * (1 + 0.1 * x(0));
+  }
+  for (int k = 1; k <= 10; ++k) body.commitIncrement(0.1 * u, k);
+  const Eigen::SparseMatrix<double> K = body.assembleTangent(11);
+  const Eigen::VectorXd f0 = body.internalForce();
+  Eigen::VectorXd du(body.dofCount());
+  for (Eigen::Index i = 0; i < du.size(); ++i) du(i) = 1e-6 * std::cos(1.7 * double(i) + 0.3);
+  body.commitIncrement(du, 12);
+  const Eigen::VectorXd Kdu = K * du;
+  const double remainder = (body.internalForce() - f0 - Kdu).norm() / Kdu.norm();
+  std::printf("[ measured ] |f(u + du) - f(u) - K du| / |K du| = %.2e\n", remainder);
+  EXPECT_LT(remainder, 1e-3);
 }
 
 TEST(StabilizedNodalQuadrature, NoSpuriousZeroEnergyModes) {
