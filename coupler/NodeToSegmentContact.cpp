@@ -224,9 +224,11 @@ int NodeToSegmentContact::evaluate(const Eigen::VectorXd& d) {
     c.dgap_t = c.tangent.dot(rel);
     c.dlambda_n = c.dlambda_t = 0;
     if (!active(c)) {
-      // Once per increment (flips == 0): a point brought in and pulled away again in the
-      // re-solve is left free with its r4, not switched back and forth into the chatter hold.
-      if (c.candidate && c.flips == 0 && c.gap > 0 && c.gap + c.dgap_n < 0 &&
+      // Whatever its flips: a grazing point that separates when in contact and would touch at
+      // once when free is switched in again, and from the third flip on it is held in contact
+      // for the increment (the chatter hold of the active branch, counted). Left free, its r4
+      // shrinks geometrically to a zero step (seen in scene B with the die at 0.75x, h = 0.1).
+      if (c.candidate && c.gap > 0 && c.gap + c.dgap_n < 0 &&
           c.gap < kImmediateTouchFraction * -c.dgap_n) {
         switchState(
             c, pair_parameters_[c.pair].friction > 0 ? ContactState::Stick : ContactState::Slip);

@@ -97,9 +97,9 @@ class CoarseSceneA(CoupledChecks, unittest.TestCase):
 
     # Known gap (coupled-runs issue asks for < 1 % through the whole run): between h = 2 and 3,
     # while the clamp's plastic hinge forms point by point (r1 steps), the sheet's out-of-balance
-    # force reaches 3.1 % of its external force (a few kN then). It is the linearisation error of
-    # the static-explicit step: with r2 = 0.002 (nodal-integration die) 16 % from h = 2 and 1.1 %
-    # from h = 4, with the scene's 0.001 3.1 % and 0.38 %. Scaling the correction by the committed
+    # force reaches 3.9 % of its external force (a few kN then). It is the linearisation error of
+    # the static-explicit step: with r2 = 0.002 (nodal-integration die) 16 % from h = 2 and 1.4 %
+    # from h = 4, with the scene's 0.001 3.9 % and 0.61 %. Scaling the correction by the committed
     # r_min clamped at 0.002 instead of 0.02 over-corrects and is worse (measured with the
     # background-cell die: 5.8 %, twice the increments). When this passes, drop the decorator.
     @unittest.expectedFailure
@@ -118,7 +118,7 @@ class CoarseSceneB(CoupledChecks, unittest.TestCase):
     bulk = 2000.0
 
     # Known gap: a sheet point that touches the ring's entry fillet (radius 3) and slides on it
-    # leaves an out-of-balance force of up to 24 % of the external force in the next increment
+    # leaves an out-of-balance force of up to 12 % of the external force in the next increment
     # (decaying over ~25 increments; 60 % before the gap term was scaled like the residuals).
     # Not the arc's curvature nor an unloading point (both tried); cause open. When this passes,
     # drop the decorator.

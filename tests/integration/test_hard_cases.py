@@ -25,11 +25,15 @@ BIN = os.environ["FLEXDIE_BIN"]
 HARD = os.path.join(os.environ["FLEXDIE_SOURCE"], "cases", "hard")
 
 
-def load(name):
+def load(name, folder=HARD):
     scene = scene_pb2.Scene()
-    with open(os.path.join(HARD, name + ".textproto")) as f:
+    with open(os.path.join(folder, name + ".textproto")) as f:
         text_format.Parse(f.read(), scene)
     return scene
+
+
+def load_case(name):
+    return load(name, os.path.join(os.environ["FLEXDIE_SOURCE"], "cases"))
 
 
 def coarsen(scene, h=8.0):
@@ -154,6 +158,24 @@ class H6QuarterResolutionBackgroundCells(HardCase, unittest.TestCase):
         with open(os.path.join(out, "die_stop.csv")) as f:
             die = list(csv.DictReader(f))
         self.assertEqual(len(die), self.scene.die.nodes_radial * self.scene.die.nodes_axial)
+
+
+class GrazingContactAtTheStart(HardCase, unittest.TestCase):
+    """Scene B with the die at 20 x 16 nodes (the bench's die x0.75 variant), 40 increments: a
+    die top point near the axis grazes the sheet at h = 0.1, separating whenever it is in
+    contact and touching at once whenever it is free. Before the grazing point was held in
+    contact after its third flip, its r4 shrank geometrically and the run stopped at increment
+    8 with a zero step; it must run through."""
+    name = "h3_friction05"
+
+    def prepare(self, scene):
+        ref = load_case("ss321_polyurethane")
+        ref.name = "grazing_contact_at_the_start"
+        ref.die.nodes_radial, ref.die.nodes_axial = 20, 16
+        ref.ClearField("end")
+        ref.end.increments = 40
+        del ref.report.bulge_heights[:]
+        return ref
 
 
 class H6FourTimesResolution(HardCase, unittest.TestCase):
