@@ -559,6 +559,9 @@ void AxisymmetricEfgBody::commitIncrement(const Eigen::VectorXd& du, long increm
 }
 
 Eigen::Matrix3d AxisymmetricEfgBody::smallStrainAt(const Eigen::Vector2d& X, int cell) const {
+  FLEXDIE_ASSERT(!nodalIntegration(),
+                 "smallStrainAt projects onto background cells; with nodal integration use the "
+                 "points' own strains");
   auto strain = [this](const ShapeValues& s, const Eigen::Vector2d& at) {
     Eigen::Matrix3d e = Eigen::Matrix3d::Zero();
     Eigen::Matrix2d grad = Eigen::Matrix2d::Zero();

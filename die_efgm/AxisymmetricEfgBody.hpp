@@ -147,8 +147,8 @@ class AxisymmetricEfgBody {
   // Sparse map from nodal parameters to the physical displacements at the points (2m x 2N).
   Eigen::SparseMatrix<double> displacementMap(const std::vector<ShapeValues>& shapes) const;
   // Small-strain tensor (r, z, theta) at reference point X from the total nodal parameters, with
-  // the volumetric part replaced by its mean over `cell` (a background cell; with nodal
-  // integration a node's single point) when the projection is on.
+  // the volumetric part replaced by its mean over the background cell `cell` when the
+  // projection is on. Background cells only (asserted).
   Eigen::Matrix3d smallStrainAt(const Eigen::Vector2d& X, int cell) const;
 
  private:
