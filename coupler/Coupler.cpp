@@ -252,17 +252,20 @@ void Coupler::step(RMinimumControl& control, bool& ends) {
   seconds_waited_ = totals.seconds_waiting;
   if (contact_)
     for (const auto& [name, value] : contact_->summary()) merged_[name] = value;
-  if (!decision.output_tags.empty()) {
-    // ParaView time: the stroke where there is one, else h, else the increment.
-    double time = double(increment_);
-    for (const char* key : {"h", "stroke"})
-      if (const auto it = merged_.find(key); it != merged_.end()) time = it->second;
-    for (const auto& tag : decision.output_tags) paraview_->add(time, roles, tag);
-  }
+  for (const auto& tag : decision.output_tags) paraview_->add(paraviewTime(), roles, tag);
   ++controlling_counts_[decision.controlling_kind];
   history_->write(increment_, merged_, decision.r_min, decision.controlling);
   progress(decision, ends);
   checkPenetration();
+}
+
+// ParaView time of the committed state: the stroke where there is one, else h, else the
+// increment.
+double Coupler::paraviewTime() const {
+  double time = double(increment_);
+  for (const char* key : {"h", "stroke"})
+    if (const auto it = merged_.find(key); it != merged_.end()) time = it->second;
+  return time;
 }
 
 Coupler::ChannelTotals Coupler::channelTotals() const {
@@ -345,10 +348,7 @@ void Coupler::abortAll(const std::string& reason, const std::string& output_tag)
   try {
     std::vector<std::string> roles;
     for (const auto& peer : peers_) roles.push_back(peer.role);
-    double time = double(increment_);
-    for (const char* key : {"h", "stroke"})
-      if (const auto it = merged_.find(key); it != merged_.end()) time = it->second;
-    paraview_->add(time, roles, output_tag);
+    paraview_->add(paraviewTime(), roles, output_tag);
   } catch (...) {
   }
 }

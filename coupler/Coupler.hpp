@@ -70,12 +70,13 @@ class Coupler {
   void progress(const StepDecision& decision, bool final);
   static constexpr double kCrushedJacobian = 0.25;  // die det F below this: crushed locally
   std::string likelyCause() const;     // a cause for an r_min breakdown, if the state shows one
-  std::string committedState() const;
+  std::string committedState() const;  // h, stroke, die J and pressure, residual, penetration
+  double paraviewTime() const;
   // The coupler's traffic over all its channels so far (run.json, and per increment).
   struct ChannelTotals {
     double bytes_sent = 0, bytes_received = 0, seconds_waiting = 0;
   };
-  ChannelTotals channelTotals() const;  // h, stroke, die J and pressure, residual, penetration
+  ChannelTotals channelTotals() const;
   void checkPenetration() const;       // NumericalBreakdown beyond max_penetration_fraction t0
 
   SceneParameters scene_;

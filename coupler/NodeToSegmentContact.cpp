@@ -160,9 +160,7 @@ void NodeToSegmentContact::prepare(const InterfaceSystem& system) {
       if (active(c)) switchState(c, ContactState::Free);  // slid off the master's end
       continue;
     }
-    if (!active(c) && (c.gap <= touch || c.touching))
-      switchState(c,
-                  pair_parameters_[c.pair].friction > 0 ? ContactState::Stick : ContactState::Slip);
+    if (!active(c) && (c.gap <= touch || c.touching)) switchState(c, touchState(c));
     c.touching = false;
     c.flips = 0;
     if (active(c)) statistics_.max_penetration = std::max(statistics_.max_penetration, -c.gap);
@@ -206,6 +204,11 @@ ContactContribution NodeToSegmentContact::contribution(const InterfaceSystem& sy
   return out;
 }
 
+// A point coming into contact sticks where there is friction and slips where there is none.
+ContactState NodeToSegmentContact::touchState(const ContactPoint& c) const {
+  return pair_parameters_[c.pair].friction > 0 ? ContactState::Stick : ContactState::Slip;
+}
+
 void NodeToSegmentContact::switchState(ContactPoint& c, ContactState to) {
   if (to == ContactState::Free) c.lambda_n = c.lambda_t = 0;
   if (to == ContactState::Slip)
@@ -230,8 +233,7 @@ int NodeToSegmentContact::evaluate(const Eigen::VectorXd& d) {
       // shrinks geometrically to a zero step (seen in scene B with the die at 0.75x, h = 0.1).
       if (c.candidate && c.gap > 0 && c.gap + c.dgap_n < 0 &&
           c.gap < kImmediateTouchFraction * -c.dgap_n) {
-        switchState(
-            c, pair_parameters_[c.pair].friction > 0 ? ContactState::Stick : ContactState::Slip);
+        switchState(c, touchState(c));
         ++switched;
       }
       continue;

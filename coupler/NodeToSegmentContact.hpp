@@ -108,6 +108,7 @@ class NodeToSegmentContact {
   Eigen::Vector2d forceDirection(const ContactPoint& c) const;  // m = n or n - s mu t
   double stickSlipFraction(const ContactPoint& c) const;        // r5 of a sticking point
   void switchState(ContactPoint& c, ContactState to);
+  ContactState touchState(const ContactPoint& c) const;
   std::string describe(const ContactPoint& c) const;
 
   std::vector<ContactPairParameters> pair_parameters_;

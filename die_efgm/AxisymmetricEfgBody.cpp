@@ -55,19 +55,21 @@ AxisymmetricEfgBody::AxisymmetricEfgBody(const RectangleDomain& domain, int node
   shapes_ = std::make_unique<MlsShapeFunctions>(*cloud_, meshfree);
   if (meshfree.cell_intervals < 1 || meshfree.cell_intervals > 4)
     throw UserError("die cell_intervals must lie in [1, 4]");
-  if (meshfree.integration == DieIntegration::StabilizedNodal) {
+  auto addPoint = [this](const Eigen::Vector2d& X, int cell, double area) -> MaterialPoint& {
+    MaterialPoint& p = points_.emplace_back();
+    p.X = X;
+    p.cell = cell;
+    p.weight = area * (axisymmetric() ? kTwoPi * X(0) : 1.0);
+    return p;
+  };
+  if (nodalIntegration()) {
     // One point per node, each its own projection domain (the F-bar projection is the identity).
     cells_radial_ = nodes_radial;
     cells_axial_ = nodes_axial;
     const StabilizedNodalQuadrature quadrature(*cloud_, *shapes_, meshfree.gauss_order,
                                                axisymmetric());
     for (const NodalIntegrationPoint& q : quadrature.points()) {
-      MaterialPoint p;
-      p.X = q.X;
-      p.cell = int(points_.size());
-      p.weight = q.area * (axisymmetric() ? kTwoPi * q.X(0) : 1.0);
-      p.shape = q.shape;
-      points_.push_back(std::move(p));
+      addPoint(q.X, int(points_.size()), q.area).shape = q.shape;
       subcells_.push_back(q.subcells);
     }
   } else {
@@ -77,12 +79,8 @@ AxisymmetricEfgBody::AxisymmetricEfgBody(const RectangleDomain& domain, int node
                                               meshfree.gauss_order);
     points_.reserve(quadrature.points().size());
     for (const QuadraturePoint& q : quadrature.points()) {
-      MaterialPoint p;
-      p.X = q.X;
-      p.cell = q.cell;
-      p.weight = q.area * (axisymmetric() ? kTwoPi * q.X(0) : 1.0);
-      p.shape = shapes_->evaluate(q.X, true, pointName(int(points_.size()), p));
-      points_.push_back(std::move(p));
+      MaterialPoint& p = addPoint(q.X, q.cell, q.area);
+      p.shape = shapes_->evaluate(q.X, true, pointName(int(points_.size()) - 1, p));
     }
   }
   cells_.resize(size_t(cells_radial_) * cells_axial_);
@@ -155,7 +153,7 @@ void AxisymmetricEfgBody::buildPattern() {
 }
 
 int AxisymmetricEfgBody::cellOfNode(int node) const {
-  if (meshfree_.integration == DieIntegration::StabilizedNodal) return node;
+  if (nodalIntegration()) return node;
   const RectangleDomain& d = cloud_->domain();
   const Eigen::Vector2d X = cloud_->position(node);
   const int cr =
@@ -304,7 +302,7 @@ double AxisymmetricEfgBody::stabilizationModulus(const MaterialPoint& p) const {
 // node) are untouched. Taken incrementally: K_s here, the force c K_s du summed at commit.
 void AxisymmetricEfgBody::addStabilization(const Cell& cell, int q, Eigen::MatrixXd& Kcell) const {
   const int index = cell.points[q];
-  if (subcells_.empty() || !(meshfree_.nodal_stabilization > 0)) return;
+  if (!nodalIntegration() || !(meshfree_.nodal_stabilization > 0)) return;
   const double c = stabilizationModulus(points_[index]);
   for (const SmoothingSubcell& s : subcells_[index]) {
     const Eigen::MatrixXd M = c * s.weight * (s.difference.transpose() * s.difference);

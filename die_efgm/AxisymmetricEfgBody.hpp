@@ -98,7 +98,7 @@ class AxisymmetricEfgBody {
   int cellsAxial() const { return cells_axial_; }
   // The projection domain that holds node `node`'s reference position.
   int cellOfNode(int node) const;
-  bool nodalIntegration() const { return !subcells_.empty(); }
+  bool nodalIntegration() const { return meshfree_.integration == DieIntegration::StabilizedNodal; }
   // Nodal integration: the Cauchy stress at a node recovered from its own and its grid
   // neighbours' points with the weights (1 2 1) x (1 2 1). Nodal integration of a nearly
   // incompressible solid carries a pressure checkerboard at the nodal spacing (one volume

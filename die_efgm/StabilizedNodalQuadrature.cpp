@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <map>
 #include <numbers>
+#include <optional>
 #include <string>
 
 #include "base/Error.hpp"
@@ -10,58 +11,66 @@
 
 namespace flexdie {
 
-// Walks the four quadrants around node (i, j) counter-clockwise (NE, NW, SW, SE): an existing
-// grid quadrilateral contributes the midpoint of its first edge, its centroid and the midpoint
-// of its second edge; a missing one (outside the grid) the node itself, which then lies on the
-// domain's boundary.
-std::vector<Eigen::Vector2d> StabilizedNodalQuadrature::smoothingCell(const NodeCloud& cloud,
-                                                                      int node) {
+namespace {
+
+// Quadrant k (0..3: NE, NW, SW, SE, counter-clockwise) of node `node`: the midpoint of its first
+// grid edge, the centroid of its grid quadrilateral and the midpoint of its second grid edge;
+// nothing when the quadrilateral lies outside the grid.
+struct Quadrant {
+  Eigen::Vector2d first, centroid, second;
+};
+
+std::optional<Quadrant> quadrant(const NodeCloud& cloud, int node, int k) {
   const int nr = cloud.nodesRadial(), nz = cloud.nodesAxial();
   const int i = node % nr, j = node / nr;
   const int di[5] = {1, 0, -1, 0, 1}, dj[5] = {0, 1, 0, -1, 0};  // E, N, W, S, E
-  const Eigen::Vector2d x = cloud.position(node);
   auto inside = [&](int ii, int jj) { return ii >= 0 && jj >= 0 && ii < nr && jj < nz; };
   auto at = [&](int ii, int jj) { return cloud.position(cloud.index(ii, jj)); };
+  const int ia = i + di[k], ja = j + dj[k], ib = i + di[k + 1], jb = j + dj[k + 1];
+  const int ic = i + di[k] + di[k + 1], jc = j + dj[k] + dj[k + 1];
+  if (!(inside(ia, ja) && inside(ib, jb) && inside(ic, jc))) return std::nullopt;
+  const Eigen::Vector2d x = cloud.position(node);
+  return Quadrant{0.5 * (x + at(ia, ja)), 0.25 * (x + at(ia, ja) + at(ic, jc) + at(ib, jb)),
+                  0.5 * (x + at(ib, jb))};
+}
+
+}  // namespace
+
+// Walks the four quadrants counter-clockwise: an existing one contributes its first edge
+// midpoint, centroid and second edge midpoint; a missing one (outside the grid) the node itself,
+// which then lies on the domain's boundary.
+std::vector<Eigen::Vector2d> StabilizedNodalQuadrature::smoothingCell(const NodeCloud& cloud,
+                                                                      int node) {
   std::vector<Eigen::Vector2d> polygon;
   auto push = [&polygon](const Eigen::Vector2d& v) {
     if (polygon.empty() || polygon.back() != v) polygon.push_back(v);
   };
   for (int k = 0; k < 4; ++k) {
-    const int ia = i + di[k], ja = j + dj[k], ib = i + di[k + 1], jb = j + dj[k + 1];
-    const int ic = i + di[k] + di[k + 1], jc = j + dj[k] + dj[k + 1];
-    if (inside(ia, ja) && inside(ib, jb) && inside(ic, jc)) {
-      push(0.5 * (x + at(ia, ja)));
-      push(0.25 * (x + at(ia, ja) + at(ic, jc) + at(ib, jb)));
-      push(0.5 * (x + at(ib, jb)));
+    if (const auto q = quadrant(cloud, node, k)) {
+      push(q->first);
+      push(q->centroid);
+      push(q->second);
     } else {
-      push(x);
+      push(cloud.position(node));
     }
   }
   if (polygon.size() > 1 && polygon.front() == polygon.back()) polygon.pop_back();
   return polygon;
 }
 
+// Each quadrant (node, edge midpoint, grid-cell centroid, edge midpoint) split along the
+// node-centroid diagonal: a corner node, whose cell is one quadrant, still gets two sub-cells.
 std::vector<std::vector<Eigen::Vector2d>> StabilizedNodalQuadrature::smoothingSubcells(
     const NodeCloud& cloud, int node) {
-  const int nr = cloud.nodesRadial(), nz = cloud.nodesAxial();
-  const int i = node % nr, j = node / nr;
-  const int di[5] = {1, 0, -1, 0, 1}, dj[5] = {0, 1, 0, -1, 0};
   const Eigen::Vector2d x = cloud.position(node);
-  auto inside = [&](int ii, int jj) { return ii >= 0 && jj >= 0 && ii < nr && jj < nz; };
-  auto at = [&](int ii, int jj) { return cloud.position(cloud.index(ii, jj)); };
-  std::vector<std::vector<Eigen::Vector2d>> quadrants;
+  std::vector<std::vector<Eigen::Vector2d>> triangles;
   for (int k = 0; k < 4; ++k) {
-    const int ia = i + di[k], ja = j + dj[k], ib = i + di[k + 1], jb = j + dj[k + 1];
-    const int ic = i + di[k] + di[k + 1], jc = j + dj[k] + dj[k + 1];
-    if (!(inside(ia, ja) && inside(ib, jb) && inside(ic, jc))) continue;
-    // The quadrant (node, edge midpoint, grid-cell centroid, edge midpoint), split along the
-    // node-centroid diagonal: a corner node, whose cell is one quadrant, still gets two.
-    const Eigen::Vector2d first = 0.5 * (x + at(ia, ja)), second = 0.5 * (x + at(ib, jb));
-    const Eigen::Vector2d centroid = 0.25 * (x + at(ia, ja) + at(ic, jc) + at(ib, jb));
-    quadrants.push_back({x, first, centroid});
-    quadrants.push_back({x, centroid, second});
+    if (const auto q = quadrant(cloud, node, k)) {
+      triangles.push_back({x, q->first, q->centroid});
+      triangles.push_back({x, q->centroid, q->second});
+    }
   }
-  return quadrants;
+  return triangles;
 }
 
 namespace {

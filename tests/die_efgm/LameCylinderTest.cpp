@@ -128,8 +128,9 @@ TEST(LameCylinder, NodalIntegrationWithoutLocking) {
           "%.2e, sigma_tt error %.2e (halfway)\n",
           perturbation, nu, r.displacement_error, r.hoop_error);
       EXPECT_LT(r.displacement_error, tolerance) << "nu " << nu << " perturbation " << perturbation;
-      if (nu <= 0.49)
+      if (nu <= 0.49) {
         EXPECT_LT(r.hoop_error, 0.01) << "nu " << nu << " perturbation " << perturbation;
+      }
     }
   }
 }
