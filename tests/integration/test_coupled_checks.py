@@ -99,9 +99,13 @@ class CoarseSceneA(CoupledChecks, unittest.TestCase):
     # while the clamp's plastic hinge forms point by point (r1 steps), the sheet's out-of-balance
     # force reaches 3.9 % of its external force (a few kN then). It is the linearisation error of
     # the static-explicit step: with r2 = 0.002 (nodal-integration die) 16 % from h = 2 and 1.4 %
-    # from h = 4, with the scene's 0.001 3.9 % and 0.61 %. Scaling the correction by the committed
-    # r_min clamped at 0.002 instead of 0.02 over-corrects and is worse (measured with the
-    # background-cell die: 5.8 %, twice the increments). When this passes, drop the decorator.
+    # from h = 4, with the scene's 0.001 3.9 % and 0.61 %. It sits in u_r of the two nodes next to
+    # the clamp (the membrane stretch 1/2 (dw/L)^2 of the element there) and is second order in
+    # the step (docs/validation-coupled.md, "What the drift is"). Scaling the correction by the
+    # committed r_min clamped at 0.002 instead of 0.02 over-corrects and is worse (measured with
+    # the background-cell die: 5.8 %, twice the increments); committing all of it whatever r_min
+    # (branch experiment/full-residual-correction) gives 4.1 % here and breaks the full scenes.
+    # When this passes, drop the decorator.
     @unittest.expectedFailure
     def test_equilibrium_drift_stays_below_one_percent_from_h_2(self):
         self.assertEqual(self.drift_violations(2.0), [])
