@@ -7,6 +7,7 @@
 
 #include "base/Error.hpp"
 #include "die_efgm/AxisymmetricVoigt.hpp"
+#include "die_efgm/RingMeasure.hpp"
 #include "die_efgm/StabilizedNodalQuadrature.hpp"
 
 namespace flexdie {
@@ -59,7 +60,7 @@ AxisymmetricEfgBody::AxisymmetricEfgBody(const RectangleDomain& domain, int node
     MaterialPoint& p = points_.emplace_back();
     p.X = X;
     p.cell = cell;
-    p.weight = area * (axisymmetric() ? kTwoPi * X(0) : 1.0);
+    p.weight = ringVolume(area, X(0), axisymmetric());
     return p;
   };
   if (nodalIntegration()) {
@@ -424,7 +425,7 @@ Eigen::VectorXd AxisymmetricEfgBody::sideTraction(DomainSide side,
   for (const QuadraturePoint& q :
        BackgroundCellQuadrature::sidePoints(*cloud_, side, std::max(2, meshfree_.gauss_order))) {
     const ShapeValues s = shapes_->evaluate(q.X, false, "die traction point");
-    const double w = q.area * (axisymmetric() ? kTwoPi * q.X(0) : 1.0);
+    const double w = ringVolume(q.area, q.X(0), axisymmetric());
     for (size_t a = 0; a < s.nodes.size(); ++a)
       f.segment<2>(2 * s.nodes[a]) += w * s.phi(a) * traction;
   }

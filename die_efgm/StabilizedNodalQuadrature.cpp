@@ -2,12 +2,12 @@
 
 #include <algorithm>
 #include <map>
-#include <numbers>
 #include <optional>
 #include <string>
 
 #include "base/Error.hpp"
 #include "base/GaussLegendreRule.hpp"
+#include "die_efgm/RingMeasure.hpp"
 
 namespace flexdie {
 
@@ -174,7 +174,7 @@ StabilizedNodalQuadrature::StabilizedNodalQuadrature(const NodeCloud& cloud,
     }
     for (const PolygonSmoothing& q : subcells) {
       SmoothingSubcell sub;
-      sub.weight = q.area * (axisymmetric ? 2.0 * std::numbers::pi * q.centroid(0) : 1.0);
+      sub.weight = ringVolume(q.area, q.centroid(0), axisymmetric);
       sub.difference.resize(2, n);
       for (Eigen::Index m = 0; m < n; ++m)
         sub.difference.col(m) = gradient(q, nodes[size_t(m)], axisymmetric) -

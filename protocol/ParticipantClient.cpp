@@ -20,18 +20,17 @@ ParticipantClient::ParticipantClient(Channel& channel, std::string run_id, doubl
 wire::Envelope ParticipantClient::expect(wire::Envelope::BodyCase body, const char* what) {
   wire::Envelope e = channel_.receive(timeout_s_);
   if (e.has_abort()) {
+    const std::string aborted = "the coupler aborted the run at increment " +
+                                std::to_string(e.increment()) + ": " + e.abort().reason();
     if (!e.abort().output_tag().empty() && participant_) {
       try {  // the last committed state, for the diagnosis of the stop
         participant_->writeOutput({e.abort().output_tag(), output_folder_});
       } catch (const std::exception& failure) {
-        throw UserError("the coupler aborted the run at increment " +
-                        std::to_string(e.increment()) + ": " + e.abort().reason() +
-                        " (and writing the output of the last committed state failed: " +
+        throw UserError(aborted + " (and writing the output of the last committed state failed: " +
                         failure.what() + ")");
       }
     }
-    throw UserError("the coupler aborted the run at increment " + std::to_string(e.increment()) +
-                    ": " + e.abort().reason());
+    throw UserError(aborted);
   }
   if (e.body_case() != body && !(body == wire::Envelope::kBeginIncrement && e.has_finish()))
     throw UserError("protocol error at increment " + std::to_string(increment_) + ": expected " +

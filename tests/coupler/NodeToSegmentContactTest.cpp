@@ -88,8 +88,8 @@ TEST(NodeToSegmentContact, AFreePointLandsExactlyOnTheToolThenIsCarried) {
 // r4, separating: a point pressed with lambda_n = N (penetration N / beta) and then pulled up
 // by a trial of P = 2 N lets go exactly where its force vanishes and is free afterwards. With
 // the penetration correction f_c = N in the same increment: dz = (P + N) / (k + beta),
-// d(lambda_n) = N - beta dz, so r = N / (beta (P + N) / (k + beta) - N) = (k + beta) / (2 beta -
-// k).
+// d(lambda_n) = N - beta dz, so
+//   r = N / (beta (P + N) / (k + beta) - N) = (k + beta) / (2 beta - k).
 TEST(NodeToSegmentContact, ACompressedPointSeparatesWhereItsForceVanishes) {
   NodeToSegmentContact contact(floorScene(0.0), 1.0);
   Eigen::Vector2d x(3.0, 0.0);

@@ -8,13 +8,13 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/SparseLU>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <random>
 #include <sstream>
-#include <cmath>
-#include <limits>
 
 #include "base/Error.hpp"
 #include "die_efgm/DieModel.hpp"
@@ -234,12 +234,6 @@ TEST(DieModel, MissingDieIsAUserError) {
   scene.die->mooney_rivlin = MooneyRivlinMaterial{4.0, 1.0, 2000.0};  // two materials
   EXPECT_THROW({ DieModel die(scene); }, UserError);
 }
-
-}  // namespace
-}  // namespace flexdie
-
-namespace flexdie {
-namespace {
 
 // Output with background cells of 2 nodal intervals (meshfree cell_intervals = 2): each node's
 // stress in die_<tag>.csv is the stress of a material point near it (within one cell

@@ -55,6 +55,7 @@ LameResult solveLame(double nu, int nodes_radial, double perturbation, bool proj
   const Eigen::Vector2d bore(a, 0.5 * length);
   const double u = body.displacementAt(body.shapeFunctions().evaluate(bore, false, "bore"))(0);
   const HypoelasticJaumann law(HypoelasticMaterial{E, nu});
+  auto exactHoop = [&](double r) { return p * a * a * (1 + b * b / (r * r)) / (b * b - a * a); };
   double hoop = 0, hoop_radius = a;
   if (integration == DieIntegration::StabilizedNodal) {
     // The recovered stress of the node halfway through the wall, at the radius the recovery
@@ -67,7 +68,6 @@ LameResult solveLame(double nu, int nodes_radial, double perturbation, bool proj
     const int bore_node = body.cloud().index(0, (nodes_axial - 1) / 2);
     const MaterialPoint& own = body.points()[size_t(bore_node)];
     const auto at_bore = body.recoveredStress(bore_node);
-    auto exactHoop = [&](double r) { return p * a * a * (1 + b * b / (r * r)) / (b * b - a * a); };
     std::printf("[ measured ] bore node hoop stress error: own point %.2e, recovered %.2e\n",
                 std::abs(own.sigma(2, 2) / exactHoop(own.X(0)) - 1),
                 std::abs(at_bore.sigma(2, 2) / exactHoop(at_bore.at(0)) - 1));
@@ -78,7 +78,7 @@ LameResult solveLame(double nu, int nodes_radial, double perturbation, bool proj
   }
 
   const double u_exact = p * a * (1 + nu) * ((1 - 2 * nu) * a * a + b * b) / (E * (b * b - a * a));
-  const double hoop_exact = p * a * a * (1 + b * b / (hoop_radius * hoop_radius)) / (b * b - a * a);
+  const double hoop_exact = exactHoop(hoop_radius);
   double profile = 0;
   for (int k = 0; k <= 50; ++k) {
     const double r = a + (b - a) * k / 50.0;

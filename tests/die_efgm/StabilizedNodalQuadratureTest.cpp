@@ -37,12 +37,19 @@ struct Fixture {
   NodeCloud cloud;
   MlsShapeFunctions shapes;
   StabilizedNodalQuadrature quadrature;
-  explicit Fixture(double perturbation, RectangleDomain d = {0.0, 5.0, 0.0, 4.0})
+  explicit Fixture(double perturbation, RectangleDomain d = {0.0, 5.0, 0.0, 4.0},
+                   int edge_order = 3)
       : domain(d),
         cloud(d, 11, 9, 2.0, CloudPerturbation{perturbation, 7}),
         shapes(cloud, parameters),
-        quadrature(cloud, shapes, 3, true) {}
+        quadrature(cloud, shapes, edge_order, true) {}
 };
+
+// The linear field u = (a + b r + c z, d + e r + f z) of the consistency checks, and its gradient.
+constexpr double kA = 0.3, kB = -0.7, kC = 0.2, kD = 0.1, kE = 0.5, kF = -0.4;
+Eigen::Vector2d linearField(const Eigen::Vector2d& x) {
+  return {kA + kB * x(0) + kC * x(1), kD + kE * x(0) + kF * x(1)};
+}
 
 TEST(StabilizedNodalQuadrature, CellsTileTheDomain) {
   for (double perturbation : {0.0, 0.3}) {
@@ -60,22 +67,20 @@ TEST(StabilizedNodalQuadrature, CellsTileTheDomain) {
 TEST(StabilizedNodalQuadrature, SmoothedGradientIsExactForLinearFields) {
   for (double perturbation : {0.0, 0.3}) {
     const Fixture f(perturbation);
-    const double a = 0.3, b = -0.7, c = 0.2, d = 0.1, e = 0.5, g = -0.4;
     for (size_t L = 0; L < f.quadrature.points().size(); ++L) {
       const NodalIntegrationPoint& p = f.quadrature.points()[L];
       Eigen::Matrix2d grad = Eigen::Matrix2d::Zero();
       double ur = 0;
       for (size_t m = 0; m < p.shape.nodes.size(); ++m) {
-        const Eigen::Vector2d x = f.cloud.position(p.shape.nodes[m]);
-        const Eigen::Vector2d u(a + b * x(0) + c * x(1), d + e * x(0) + g * x(1));
+        const Eigen::Vector2d u = linearField(f.cloud.position(p.shape.nodes[m]));
         grad += u * Eigen::RowVector2d(p.shape.dphi_dr(Eigen::Index(m)),
                                        p.shape.dphi_dz(Eigen::Index(m)));
         ur += p.shape.phi(Eigen::Index(m)) * u(0);
       }
       Eigen::Matrix2d exact;
-      exact << b, c, e, g;
+      exact << kB, kC, kE, kF;
       EXPECT_LT((grad - exact).norm(), 1e-10) << "node " << L << " perturbation " << perturbation;
-      EXPECT_NEAR(ur, a + b * p.X(0) + c * p.X(1), 1e-10) << "node " << L;
+      EXPECT_NEAR(ur, linearField(p.X)(0), 1e-10) << "node " << L;
     }
   }
 }
@@ -147,22 +152,21 @@ int zeroEnergyModes(DieIntegration integration, int order) {
   return zero;
 }
 
+TEST(StabilizedNodalQuadrature, NoSpuriousZeroEnergyModes) {
+  EXPECT_EQ(zeroEnergyModes(DieIntegration::StabilizedNodal, 3), 1);
+  EXPECT_EQ(zeroEnergyModes(DieIntegration::BackgroundCells, 3), 1);
+}
+
 TEST(StabilizedNodalQuadrature, SubcellDifferencesVanishForLinearFields) {
   for (double perturbation : {0.0, 0.3}) {
     for (int order : {1, 3}) {
-      const RectangleDomain d{0.0, 5.0, 0.0, 4.0};
-      const MeshfreeParameters mp;
-      const NodeCloud cloud(d, 11, 9, 2.0, CloudPerturbation{perturbation, 7});
-      const MlsShapeFunctions shapes(cloud, mp);
-      const StabilizedNodalQuadrature quadrature(cloud, shapes, order, true);
+      const Fixture f(perturbation, RectangleDomain{0.0, 5.0, 0.0, 4.0}, order);
       double worst = 0;
       size_t fewest = 100;
-      for (const NodalIntegrationPoint& p : quadrature.points()) {
+      for (const NodalIntegrationPoint& p : f.quadrature.points()) {
         Eigen::Matrix2Xd U(2, p.shape.nodes.size());
-        for (size_t m = 0; m < p.shape.nodes.size(); ++m) {
-          const Eigen::Vector2d x = cloud.position(p.shape.nodes[m]);
-          U.col(Eigen::Index(m)) << 0.3 - 0.7 * x(0) + 0.2 * x(1), 0.1 + 0.5 * x(0) - 0.4 * x(1);
-        }
+        for (size_t m = 0; m < p.shape.nodes.size(); ++m)
+          U.col(Eigen::Index(m)) = linearField(f.cloud.position(p.shape.nodes[m]));
         for (const SmoothingSubcell& sub : p.subcells)
           worst = std::max(worst, (U * sub.difference.transpose()).norm());
         fewest = std::min(fewest, p.subcells.size());
@@ -196,11 +200,6 @@ TEST(StabilizedNodalQuadrature, TangentIsTheDerivativeOfTheInternalForce) {
   const double remainder = (body.internalForce() - f0 - Kdu).norm() / Kdu.norm();
   std::printf("[ measured ] |f(u + du) - f(u) - K du| / |K du| = %.2e\n", remainder);
   EXPECT_LT(remainder, 1e-3);
-}
-
-TEST(StabilizedNodalQuadrature, NoSpuriousZeroEnergyModes) {
-  EXPECT_EQ(zeroEnergyModes(DieIntegration::StabilizedNodal, 3), 1);
-  EXPECT_EQ(zeroEnergyModes(DieIntegration::BackgroundCells, 3), 1);
 }
 
 }  // namespace

@@ -5,9 +5,9 @@ for scene B's, to h = 8; H6 keeps its own resolutions: the quarter one runs to i
 it is and must stop there with the crushed-die diagnostic, the 4x one runs 3 increments, ~8 s
 each). Every other variant must reach its h (the outcome measured for these coarse
 versions), and every row of history.csv must be finite with the largest contact penetration
-within 1 % of t0. A run that breaks down instead must exit
-non-zero with a diagnostic naming the increment: the guard test provokes one (a penalty
-1000x too small) and checks the message and that history.csv is kept.
+within 1 % of t0. A run that breaks down instead must exit non-zero with a diagnostic naming
+the increment: the guard test provokes one (a penalty 1000x too small) and checks the message
+and that history.csv is kept.
 The full-resolution outcomes are measured by `./flexdie bench --hard` (docs/validation.md).
 """
 import csv
@@ -22,7 +22,8 @@ from google.protobuf import text_format
 import scene_pb2
 
 BIN = os.environ["FLEXDIE_BIN"]
-HARD = os.path.join(os.environ["FLEXDIE_SOURCE"], "cases", "hard")
+CASES = os.path.join(os.environ["FLEXDIE_SOURCE"], "cases")
+HARD = os.path.join(CASES, "hard")
 
 
 def load(name, folder=HARD):
@@ -30,10 +31,6 @@ def load(name, folder=HARD):
     with open(os.path.join(folder, name + ".textproto")) as f:
         text_format.Parse(f.read(), scene)
     return scene
-
-
-def load_case(name):
-    return load(name, os.path.join(os.environ["FLEXDIE_SOURCE"], "cases"))
 
 
 def coarsen(scene, h=8.0):
@@ -64,8 +61,9 @@ def run(scene, folder):
 
 
 class HardCase:
-    """One variant: `name` of the case file, `prepare` makes its coarse version."""
+    """One variant: `name` of the case file in `source`, `prepare` makes its coarse version."""
     name = None
+    source = HARD
 
     def prepare(self, scene):
         return coarsen(scene)
@@ -73,7 +71,7 @@ class HardCase:
     @classmethod
     def setUpClass(cls):
         cls.folder = tempfile.mkdtemp(prefix="flexdie_hard_")
-        cls.scene = cls.prepare(cls, load(cls.name))
+        cls.scene = cls.prepare(cls, load(cls.name, cls.source))
         cls.proc, cls.rows = run(cls.scene, cls.folder)
 
     def test_outcome(self):
@@ -166,16 +164,16 @@ class GrazingContactAtTheStart(HardCase, unittest.TestCase):
     contact and touching at once whenever it is free. Before the grazing point was held in
     contact after its third flip, its r4 shrank geometrically and the run stopped at increment
     8 with a zero step; it must run through."""
-    name = "h3_friction05"
+    name = "ss321_polyurethane"
+    source = CASES
 
     def prepare(self, scene):
-        ref = load_case("ss321_polyurethane")
-        ref.name = "grazing_contact_at_the_start"
-        ref.die.nodes_radial, ref.die.nodes_axial = 20, 16
-        ref.ClearField("end")
-        ref.end.increments = 40
-        del ref.report.bulge_heights[:]
-        return ref
+        scene.name = "grazing_contact_at_the_start"
+        scene.die.nodes_radial, scene.die.nodes_axial = 20, 16
+        scene.ClearField("end")
+        scene.end.increments = 40
+        del scene.report.bulge_heights[:]
+        return scene
 
 
 class H6FourTimesResolution(HardCase, unittest.TestCase):
