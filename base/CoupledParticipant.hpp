@@ -11,12 +11,19 @@
 //                       the reported quantities (e.g. "h", "stroke") so the coupler can land on
 //                       reported values (r_out).
 //   3. commit(r_min):   advance the state by r_min times the trial increment; return the summary.
+//   4. equilibrium iteration (numerics.equilibrium_iterations > 0), modified Newton:
+//      condenseCorrection()  the out-of-balance force R of the current state condensed with
+//                            this increment's factorisation, S x_c = g_c (S unchanged);
+//      applyCorrection(x_c)  recover the interior and apply the correction in full, keeping
+//                            the state before it; then condenseCorrection() again, ...;
+//      revertCorrection()    undo the last applyCorrection (the coupler saw the residual grow).
 // Units: mm, N, MPa; coordinates (r, z), axisymmetric about z.
 #pragma once
 
 #include <Eigen/Dense>
 #include <Eigen/Sparse>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -73,6 +80,17 @@ struct Recovery {
   std::map<std::string, double> quantity_increments;
 };
 
+// The equilibrium iteration's right-hand side: S x_c = g with the S of this increment's
+// condense().
+struct CorrectionSystem {
+  Eigen::VectorXd g;                 // n [N]
+  std::optional<Eigen::MatrixXd> S;  // a tangent condensed again at the current state; empty:
+                                     // the increment's S still holds
+  bool symmetric = true;             // of that S
+  InterfaceGeometry geometry;        // the current interface points and G
+  double residual_norm = 0;          // |R| relative to the external force, as in the summary
+};
+
 // Quantities of the committed state for history.csv (stroke, pressure, h, piston_force,
 // pole_thickness, ...) and any further diagnostics a participant wants logged.
 using Summary = std::map<std::string, double>;
@@ -96,6 +114,21 @@ class CoupledParticipant {
   // increment. Not called when the scene has no contact.
   virtual void setContactForces(const Eigen::VectorXd& /*point_forces*/) {}
   virtual void writeOutput(const OutputRequest& /*request*/) {}
+
+  // Equilibrium iteration, after commit() and setContactForces(). The default is that of an
+  // exactly linear participant: no out-of-balance force, nothing to correct.
+  virtual CorrectionSystem condenseCorrection() {
+    CorrectionSystem c;
+    c.geometry = interfaceGeometry();
+    c.g = Eigen::VectorXd::Zero(c.geometry.G.cols());
+    return c;
+  }
+  // Throws NumericalBreakdown when the correction cannot be applied (the iteration diverges);
+  // the caller then calls revertCorrection().
+  virtual void applyCorrection(const Eigen::VectorXd& /*interface_correction*/) {}
+  virtual void revertCorrection() {}
+  // The summary of the current state (after the iteration); empty: commit()'s still holds.
+  virtual Summary currentSummary() const { return {}; }
 };
 
 }  // namespace flexdie

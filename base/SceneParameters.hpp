@@ -213,6 +213,13 @@ struct NumericsParameters {
   double max_penetration_fraction = 0.01; // contact penetration above this x the sheet's t0: error
   double handshake_timeout_s = 30;       // waiting for participants to connect [s]
   double reply_timeout_s = 0;            // waiting for one reply; 0 = wait while the peer lives
+  // Equilibrium iterations after each commit (Coupler::iterateEquilibrium): the out-of-balance
+  // force of the committed state condensed (the sheet's tangent assembled again, the die's
+  // factorisation reused), solved on the interface and applied in full; all undone unless the
+  // largest residual norm ends below the committed trial's. 0 = none, the paper's scheme (the
+  // correction enters the next increment's right-hand side only; docs/validation-coupled.md,
+  // "Equilibrium iterations", for why that stays the default).
+  int equilibrium_iterations = 0;
 };
 
 struct OutputParameters {

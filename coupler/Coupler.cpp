@@ -198,23 +198,23 @@ void Coupler::step(RMinimumControl& control, bool& ends) {
   ends = decision.ends || (scene_.end.increments && increment_ >= *scene_.end.increments);
   if (ends) decision.output_tags.push_back("final");
 
+  // Not on an increment that lands on a reported value or the end: a correction would move h
+  // (under stroke control) off the value r_out landed on.
+  const bool iterate = scene_.numerics.equilibrium_iterations > 0 && decision.output_tags.empty() &&
+                       !ends && decision.controlling_kind != "r_out";
   wire::Envelope commit;
   commit.mutable_commit()->set_r_min(decision.r_min);
   commit.mutable_commit()->set_controlling_limit(decision.controlling);
-  for (const auto& tag : decision.output_tags) commit.mutable_commit()->add_output_tags(tag);
-  Eigen::VectorXd contact_forces;
-  if (contact_) {
-    contact_->commit(decision.r_min);
-    contact_forces = contact_->pointForces(system.pointCount());
-  }
+  commit.mutable_commit()->set_equilibrium_iteration(iterate);
+  if (!iterate)
+    for (const auto& tag : decision.output_tags) commit.mutable_commit()->add_output_tags(tag);
+  if (contact_) contact_->commit(decision.r_min);
   for (std::size_t i = 0; i < peers_.size(); ++i) {
-    if (contact_) {
-      const Eigen::Index m = system.blocks()[i].geometry.points.cols();
-      assign(contact_forces.segment(2 * system.pointOffset(i), 2 * m),
-             *commit.mutable_commit()->mutable_contact_forces());
-    }
+    assign(contactForcesOf(system, i), *commit.mutable_commit()->mutable_contact_forces());
     peers_[i].channel->send(commit, increment_);
   }
+  EquilibriumIteration iteration;
+  if (iterate) iteration = iterateEquilibrium(system, decision.output_tags);
 
   merged_.clear();
   for (auto& peer : peers_) {
@@ -241,6 +241,13 @@ void Coupler::step(RMinimumControl& control, bool& ends) {
     }
     merged_["seconds." + peer.role] = busy;
   }
+  if (iterate) {
+    merged_["residual_norm.committed"] = iteration.residual_before;
+    merged_["equilibrium.corrections"] = iteration.accepted;
+    merged_["equilibrium.reverted"] = iteration.reverted ? 1.0 : 0.0;
+    merged_["equilibrium.diverged"] = iteration.diverged.empty() ? 0.0 : 1.0;
+    merged_["seconds.equilibrium"] = iteration.seconds;
+  }
   merged_["seconds.increment"] = since(increment_start);
   merged_["seconds.interface_solve"] = solve_s;
   merged_["interface.unknowns"] = double(system.dofCount());
@@ -257,6 +264,105 @@ void Coupler::step(RMinimumControl& control, bool& ends) {
   history_->write(increment_, merged_, decision.r_min, decision.controlling);
   progress(decision, ends);
   checkPenetration();
+}
+
+Eigen::VectorXd Coupler::contactForcesOf(const InterfaceSystem& system, std::size_t i) const {
+  if (!contact_) return {};
+  const Eigen::VectorXd f = contact_->pointForces(system.pointCount());
+  return f.segment(2 * system.pointOffset(i), 2 * system.blocks()[i].geometry.points.cols());
+}
+
+// Equilibrium iteration on the committed state: each participant condenses its out-of-balance
+// force (Correction: g_c, the current interface, and a tangent condensed again at the current
+// state if it sends one, else the increment's S holds: modified Newton), the coupler
+// solves  [sum S_i + G^T Kc G] x_c = sum g_c,i + G^T fc  with the increment's S_i and contact
+// states, fc the active points' whole current gap (eq. 13, divisor 1), and the participants apply
+// x_c in full. A correction after which the largest residual norm has not fallen is undone
+// (Settle.revert) and ends the iteration; so does reaching numerics.equilibrium_iterations.
+namespace {
+// The equilibrium iteration stops once the largest residual norm is below this.
+constexpr double kEquilibriumTolerance = 1e-5;
+}  // namespace
+
+// One Correction from every participant into the blocks (g, geometry, and S when sent); returns
+// the largest residual norm, and in `diverged` a participant's reason if it could not apply the
+// last correction.
+double Coupler::receiveCorrections(std::vector<CondensedSystem>& blocks, std::string& diverged) {
+  double residual = 0;
+  diverged.clear();
+  for (std::size_t i = 0; i < peers_.size(); ++i) {
+    const wire::Envelope e = expect(peers_[i], wire::Envelope::kCorrection, "Correction");
+    const auto& c = e.correction();
+    blocks[i].g = toVector(c.g());
+    blocks[i].geometry = fromWire(c.geometry());
+    if (c.s().rows() > 0) {
+      blocks[i].S = fromWire(c.s());
+      blocks[i].symmetric = c.symmetric();
+    }
+    residual = std::max(residual, c.residual_norm());
+    if (!c.diverged().empty()) diverged = peers_[i].role + ": " + c.diverged();
+  }
+  return residual;
+}
+
+// The correction's interface solve: the ties, the contact with the active points re-projected
+// and their whole gap, committed in full into the contact; sent to every participant.
+void Coupler::sendCorrection(const InterfaceSystem& correction) {
+  ContactContribution c = linearTies(correction, scene_.ties);
+  if (contact_) {
+    contact_->prepareCorrection(correction);
+    const ContactContribution cc = contact_->contribution(correction);
+    c.K += cc.K;
+    c.f += cc.f;
+    c.symmetric = c.symmetric && cc.symmetric;
+  }
+  const InterfaceSolution solution =
+      correction.solve(c, "equilibrium iteration, increment " + std::to_string(increment_));
+  if (contact_) contact_->commitCorrection(solution.point_displacements);
+  for (std::size_t i = 0; i < peers_.size(); ++i) {
+    wire::Envelope answer;
+    auto& a = *answer.mutable_correction_increment();
+    assign(solution.dx[i], *a.mutable_dx());
+    assign(contactForcesOf(correction, i), *a.mutable_contact_forces());
+    peers_[i].channel->send(answer, increment_);
+  }
+}
+
+Coupler::EquilibriumIteration Coupler::iterateEquilibrium(const InterfaceSystem& system,
+                                                          const std::vector<std::string>& tags) {
+  const auto start = std::chrono::steady_clock::now();
+  EquilibriumIteration out;
+  std::vector<CondensedSystem> blocks = system.blocks();
+  std::vector<std::string> roles;
+  for (const auto& peer : peers_) roles.push_back(peer.role);
+  out.residual_before = receiveCorrections(blocks, out.diverged);
+  double residual = out.residual_before;
+  // The whole iteration is undone unless it ends below the committed trial's residual (a single
+  // correction may raise it where points change state; the next, with their new tangent, then
+  // removes it) or when a participant could not apply a correction.
+  std::vector<ContactPoint> contact_before;
+  if (contact_) contact_before = contact_->state();
+  for (int k = 0; k < scene_.numerics.equilibrium_iterations && residual > kEquilibriumTolerance &&
+                  out.diverged.empty();
+       ++k) {
+    sendCorrection(InterfaceSystem(roles, blocks));
+    residual = receiveCorrections(blocks, out.diverged);
+    ++out.accepted;
+  }
+  if (out.accepted > 0 && (!out.diverged.empty() || !(residual < out.residual_before))) {
+    out.reverted = true;
+    out.accepted = 0;
+    if (contact_) contact_->restore(contact_before);
+  }
+  wire::Envelope settle;
+  settle.mutable_settle()->set_revert(out.reverted);
+  for (const auto& tag : tags) settle.mutable_settle()->add_output_tags(tag);
+  for (std::size_t i = 0; i < peers_.size(); ++i) {
+    assign(contactForcesOf(system, i), *settle.mutable_settle()->mutable_contact_forces());
+    peers_[i].channel->send(settle, increment_);
+  }
+  out.seconds = since(start);
+  return out;
 }
 
 // ParaView time of the committed state: the stroke where there is one, else h, else the

@@ -5,6 +5,7 @@
 // runs three processes (ZeroMQ ipc/tcp), threads of one process (inproc), or anything else.
 #pragma once
 
+#include <Eigen/Dense>
 #include <chrono>
 #include <csignal>
 #include <map>
@@ -12,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "base/CoupledParticipant.hpp"
 #include "base/SceneParameters.hpp"
 #include "coupler/RMinimumControl.hpp"
 #include "protocol/Channel.hpp"
@@ -19,6 +21,7 @@
 namespace flexdie {
 
 class HistoryWriter;
+class InterfaceSystem;
 class NodeToSegmentContact;
 class ParaViewCollection;
 
@@ -67,6 +70,19 @@ class Coupler {
   };
   wire::Envelope expect(Peer& peer, int body, const char* what);
   void step(RMinimumControl& control, bool& ends);
+  struct EquilibriumIteration {
+    double residual_before = 0;  // the largest residual norm of the committed trial step
+    int accepted = 0;            // corrections kept
+    bool reverted = false;       // all undone
+    std::string diverged;        // a participant could not apply the last one: why
+    double seconds = 0;
+  };
+  EquilibriumIteration iterateEquilibrium(const InterfaceSystem& system,
+                                          const std::vector<std::string>& output_tags);
+  double receiveCorrections(std::vector<CondensedSystem>& blocks, std::string& diverged);
+  void sendCorrection(const InterfaceSystem& correction);
+  // The contact's total forces on a participant's points (empty without contact).
+  Eigen::VectorXd contactForcesOf(const InterfaceSystem& system, std::size_t participant) const;
   void progress(const StepDecision& decision, bool final);
   static constexpr double kCrushedJacobian = 0.25;  // die det F below this: crushed locally
   std::string likelyCause() const;     // a cause for an r_min breakdown, if the state shows one

@@ -7,17 +7,20 @@ namespace {
 const char* const kQuantities[] = {"stroke", "pressure", "h", "piston_force", "pole_thickness"};
 // After r_min, limit, residual_norm (the largest participant's out-of-balance force relative to
 // its external force): the physical checks of the coupled runs.
-const char* const kChecks[] = {"residual_norm.sheet", "residual_norm.die", "contact_force_z",
-                               "contact.max_penetration", "contact.active", "contact.chatter",
-                               "sheet_volume_change", "die_volume_change", "die_mean_pressure",
-                               "die_min_jacobian", "seconds.increment", "seconds.sheet",
-                               "seconds.die",
-                               // The coupling itself: contact states and re-solves, the interface
-                               // system's size and 1-norm condition (output.coupling_study), the
-                               // bytes the coupler moved and its time solving and waiting.
-                               "contact.slipping", "contact.resolves", "interface.unknowns",
-                               "interface.condition", "bytes.increment", "seconds.interface_solve",
-                               "seconds.coupler_waiting"};
+const char* const kChecks[] = {
+    "residual_norm.sheet", "residual_norm.die", "contact_force_z", "contact.max_penetration",
+    "contact.active", "contact.chatter", "sheet_volume_change", "die_volume_change",
+    "die_mean_pressure", "die_min_jacobian", "seconds.increment", "seconds.sheet", "seconds.die",
+    // The coupling itself: contact states and re-solves, the interface system's size and 1-norm
+    // condition (output.coupling_study), the bytes the coupler moved and its time solving and
+    // waiting.
+    "contact.slipping", "contact.resolves", "interface.unknowns", "interface.condition",
+    "bytes.increment", "seconds.interface_solve", "seconds.coupler_waiting",
+    // The equilibrium iteration: the largest residual norm of the committed trial step before
+    // it, corrections kept, whether all were undone and whether because a participant could not
+    // apply one (diverged), its time.
+    "residual_norm.committed", "equilibrium.corrections", "equilibrium.reverted",
+    "equilibrium.diverged", "seconds.equilibrium"};
 }
 
 HistoryWriter::HistoryWriter(const std::string& path) : file_(path), path_(path) {

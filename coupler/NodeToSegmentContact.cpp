@@ -311,31 +311,76 @@ std::vector<LimitCandidate> NodeToSegmentContact::limits() const {
 void NodeToSegmentContact::commit(double r) {
   last_r_ = r;
   for (auto& c : points_) {
-    if (!active(c)) {
-      if (c.candidate && c.gap > 0 && c.gap + r * c.dgap_n <= 1e-9 * std::max(c.gap, length_scale_))
-        c.touching = true;
-      continue;
+    if (active(c)) {
+      land(c, r);
+    } else if (c.candidate && c.gap > 0 &&
+               c.gap + r * c.dgap_n <= 1e-9 * std::max(c.gap, length_scale_)) {
+      c.touching = true;
     }
-    c.lambda_n += r * c.dlambda_n;
-    c.lambda_t += r * c.dlambda_t;
-    const double mu = pair_parameters_[c.pair].friction;
-    const double scale = std::abs(c.dlambda_n) + std::abs(c.lambda_n);
-    if (c.lambda_n <= 1e-9 * scale) {
-      c.state = ContactState::Free;  // landed where the force vanishes
-      c.lambda_n = c.lambda_t = 0;
-    } else if (mu > 0 && c.state == ContactState::Stick &&
-               std::abs(c.lambda_t) >= mu * c.lambda_n * (1 - 1e-9)) {
-      c.state = ContactState::Slip;  // landed on the friction cone
-      c.slip_sign = c.lambda_t > 0 ? -1 : 1;
-    }
-    if (c.state == ContactState::Slip) c.lambda_t = -c.slip_sign * mu * c.lambda_n;
   }
+  countStates();
+}
+
+// An active point advanced by r times its trial force increments; it leaves contact where its
+// force vanishes and slips where it reaches the friction cone.
+void NodeToSegmentContact::land(ContactPoint& c, double r) {
+  c.lambda_n += r * c.dlambda_n;
+  c.lambda_t += r * c.dlambda_t;
+  const double mu = pair_parameters_[c.pair].friction;
+  const double scale = std::abs(c.dlambda_n) + std::abs(c.lambda_n);
+  if (c.lambda_n <= 1e-9 * scale) {
+    c.state = ContactState::Free;  // landed where the force vanishes
+    c.lambda_n = c.lambda_t = 0;
+  } else if (mu > 0 && c.state == ContactState::Stick &&
+             std::abs(c.lambda_t) >= mu * c.lambda_n * (1 - 1e-9)) {
+    c.state = ContactState::Slip;  // landed on the friction cone
+    c.slip_sign = c.lambda_t > 0 ? -1 : 1;
+  }
+  if (c.state == ContactState::Slip) c.lambda_t = -c.slip_sign * mu * c.lambda_n;
+}
+
+void NodeToSegmentContact::countStates() {
   statistics_.active = statistics_.sticking = statistics_.slipping = 0;
   for (const auto& c : points_) {
     statistics_.active += active(c);
     statistics_.sticking += c.state == ContactState::Stick;
     statistics_.slipping += c.state == ContactState::Slip;
   }
+}
+
+void NodeToSegmentContact::prepareCorrection(const InterfaceSystem& system) {
+  FLEXDIE_ASSERT(set_up_, "prepareCorrection() before the first prepare()");
+  const Eigen::Matrix2Xd x = system.points();
+  for (auto& c : points_) {
+    if (!active(c)) continue;
+    project(system, x, c);
+    if (!c.candidate) switchState(c, ContactState::Free);  // slid off the master's end
+  }
+  correcting_ = true;
+}
+
+// The correction's force increments of the active points, eq. (13) with the whole gap of the
+// current geometry and no state switch inside: a point that the correction would separate or
+// push onto the friction cone lands there (land), the rest waits for the next increment's r4/r5.
+void NodeToSegmentContact::commitCorrection(const Eigen::VectorXd& d) {
+  FLEXDIE_ASSERT(correcting_, "commitCorrection() without prepareCorrection()");
+  for (auto& c : points_) {
+    if (!active(c)) continue;
+    Eigen::Vector2d rel = d.segment<2>(2 * c.slave);
+    if (c.master_a >= 0)
+      rel -= (1 - c.xi) * d.segment<2>(2 * c.master_a) + c.xi * d.segment<2>(2 * c.master_b);
+    c.dgap_n = c.normal.dot(rel);
+    c.dgap_t = c.tangent.dot(rel);
+    c.dlambda_n = -c.beta_n * (c.dgap_n + c.gap);
+    c.dlambda_t =
+        c.state == ContactState::Stick
+            ? -c.beta_t * c.dgap_t
+            : -c.slip_sign * pair_parameters_[c.pair].friction * (c.lambda_n + c.dlambda_n) -
+                  c.lambda_t;
+    land(c, 1.0);
+  }
+  correcting_ = false;
+  countStates();
 }
 
 Eigen::VectorXd NodeToSegmentContact::pointForces(Eigen::Index points) const {

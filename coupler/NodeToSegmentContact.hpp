@@ -87,6 +87,18 @@ class NodeToSegmentContact {
   int evaluate(const Eigen::VectorXd& d);
   std::vector<LimitCandidate> limits() const;
   void commit(double r_min);
+  // Equilibrium iteration (Coupler): the active points re-projected onto the current interface
+  // (states and penalties held, a point off its master's end freed); contribution() then
+  // carries each one's whole gap (divisor 1), and commitCorrection(d) applies the solved
+  // correction d in full.
+  void prepareCorrection(const InterfaceSystem& system);
+  void commitCorrection(const Eigen::VectorXd& d);
+  // The points' states, to return to when the coupler undoes a correction.
+  const std::vector<ContactPoint>& state() const { return points_; }
+  void restore(const std::vector<ContactPoint>& points) {
+    points_ = points;
+    countStates();
+  }
   // Total contact forces on every interface point after the commit (2M), full 360-degree ring.
   Eigen::VectorXd pointForces(Eigen::Index points) const;
   const ContactStatistics& statistics() const { return statistics_; }
@@ -110,6 +122,8 @@ class NodeToSegmentContact {
   void switchState(ContactPoint& c, ContactState to);
   ContactState touchState(const ContactPoint& c) const;
   std::string describe(const ContactPoint& c) const;
+  void land(ContactPoint& c, double r);
+  void countStates();
 
   std::vector<ContactPairParameters> pair_parameters_;
   std::vector<RigidToolSurface> tools_;
@@ -119,9 +133,10 @@ class NodeToSegmentContact {
   double length_scale_;
   bool set_up_ = false;
   double last_r_ = 1;  // the last committed r_min
+  bool correcting_ = false;  // between prepareCorrection and commitCorrection
   // The gap term is a correction like the participants' out-of-balance forces
-  // (base/ResidualForceCorrection.hpp).
-  double gapScale() const { return correctionStepEstimate(last_r_); }
+  // (base/ResidualForceCorrection.hpp); in the equilibrium iteration it is applied in full.
+  double gapScale() const { return correcting_ ? 1.0 : correctionStepEstimate(last_r_); }
   ContactStatistics statistics_;
 };
 

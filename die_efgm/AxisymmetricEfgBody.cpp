@@ -557,6 +557,27 @@ void AxisymmetricEfgBody::commitIncrement(const Eigen::VectorXd& du, long increm
   u_ += du;
 }
 
+AxisymmetricEfgBody::State AxisymmetricEfgBody::state() const {
+  State s{u_, stabilization_force_, {}, {}, {}};
+  for (const MaterialPoint& p : points_) {
+    s.F.push_back(p.F);
+    s.sigma.push_back(p.sigma);
+    s.equivalent_strain.push_back(p.equivalent_strain);
+  }
+  return s;
+}
+
+void AxisymmetricEfgBody::restore(const State& s) {
+  FLEXDIE_ASSERT(s.F.size() == points_.size() && s.u.size() == u_.size(), "state of another body");
+  u_ = s.u;
+  stabilization_force_ = s.stabilization_force;
+  for (size_t q = 0; q < points_.size(); ++q) {
+    points_[q].F = s.F[q];
+    points_[q].sigma = s.sigma[q];
+    points_[q].equivalent_strain = s.equivalent_strain[q];
+  }
+}
+
 Eigen::Matrix3d AxisymmetricEfgBody::smallStrainAt(const Eigen::Vector2d& X, int cell) const {
   FLEXDIE_ASSERT(!nodalIntegration(),
                  "smallStrainAt projects onto background cells; with nodal integration use the "

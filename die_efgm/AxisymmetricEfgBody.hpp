@@ -113,6 +113,15 @@ class AxisymmetricEfgBody {
   };
   RecoveredStress recoveredStress(int node) const;
   std::vector<MaterialPoint>& mutablePoints() { return points_; }
+  // The state commitIncrement() advances (nodal parameters, the points' F, sigma and
+  // equivalent strain, the stabilization force), to undo an increment exactly.
+  struct State {
+    Eigen::VectorXd u, stabilization_force;
+    std::vector<Eigen::Matrix3d> F, sigma;
+    std::vector<double> equivalent_strain;
+  };
+  State state() const;
+  void restore(const State& state);
   // Nodal parameters u_I (not the physical displacements: MLS does not interpolate).
   const Eigen::VectorXd& nodalParameters() const { return u_; }
   // P-wave modulus K + 4G/3 of the die material at small strain [MPa]: the stiffness scale.

@@ -93,15 +93,15 @@ Eigen::VectorXd DieModel::outOfBalance() const {
   return body_->penaltyForce({}) + Gm_.transpose() * lambda_ - internal_force_;
 }
 
+// |R| / |f_int| of the current state.
+double DieModel::residualNorm() const {
+  const double scale = internal_force_.norm();
+  return scale > 0 ? outOfBalance().norm() / scale : 0.0;
+}
+
 CondensedSystem DieModel::condense(const IncrementLoad& load) {
   increment_ = load.increment;
   stroke_increment_ = parameters_.piston ? load.stroke_increment : 0.0;
-  const std::string context = "die stiffness, increment " + std::to_string(increment_);
-  const auto assembly_start = std::chrono::steady_clock::now();
-  K_ = body_->assembleTangent(increment_);
-  const double assembly_seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - assembly_start).count();
-  factorize(context);
   std::vector<double> target_increments(3, 0.0);  // axis, wall, piston (at most)
   if (piston_ >= 0) target_increments[piston_] = stroke_increment_;
   // The trial: the stroke's rate term plus the out-of-balance force of the committed state
@@ -109,6 +109,16 @@ CondensedSystem DieModel::condense(const IncrementLoad& load) {
   // (base/ResidualForceCorrection.hpp).
   f_ = body_->penaltyForce(target_increments) - body_->penaltyForce({}) +
        outOfBalance() / correctionStepEstimate(last_r_min_);
+  return condenseTangent("die stiffness, increment " + std::to_string(increment_));
+}
+
+// K at the current state, factorised, condensed with the right-hand side f_ (class comment).
+CondensedSystem DieModel::condenseTangent(const std::string& context) {
+  const auto assembly_start = std::chrono::steady_clock::now();
+  K_ = body_->assembleTangent(increment_);
+  const double assembly_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - assembly_start).count();
+  factorize(context);
   const Eigen::MatrixXd GmT = Gm_.transpose();
   Y_ = solver_.solve(GmT);
   u0_ = solver_.solve(f_);
@@ -199,6 +209,7 @@ Summary DieModel::commit(double r_min) {
   if (!(r_min > 0 && r_min <= 1.0))
     throw UserError("die: commit fraction r_min must lie in (0, 1], got " + std::to_string(r_min));
   body_->commitIncrement(r_min * du_, increment_);
+  before_correction_.reset();
   last_r_min_ = r_min;
   if (piston_ >= 0) body_->penalty(piston_).target += r_min * stroke_increment_;
   stroke_ += r_min * stroke_increment_;
@@ -206,6 +217,46 @@ Summary DieModel::commit(double r_min) {
   internal_force_ = body_->internalForce();
   condensed_ = recovered_ = false;
   return summary();
+}
+
+CorrectionSystem DieModel::condenseCorrection() {
+  CorrectionSystem c;
+  c.residual_norm = residualNorm();
+  const Eigen::VectorXd R = outOfBalance();
+  u0_ = solver_.solve(R);
+  d0_ = Gm_ * u0_;
+  c.g = S_ * d0_;
+  c.geometry = interfaceGeometry();
+  recovered_ = false;
+  return c;
+}
+
+void DieModel::applyCorrection(const Eigen::VectorXd& d) {
+  if (d.size() != d0_.size())
+    throw UserError("die: interface correction has " + std::to_string(d.size()) +
+                    " entries, expected " + std::to_string(d0_.size()));
+  if (!before_correction_)  // the committed trial's state
+    before_correction_ = Saved{body_->state(), lambda_, internal_force_};
+  dlambda_ = S_ * (d - d0_);
+  du_ = u0_ + Y_ * dlambda_;
+  // A correction larger than an admissible step (r2) is a diverging iteration.
+  const StrainIncrementMeasure measure =
+      body_->measureIncrement(du_, parameters_.strain_increment_cell_mean);
+  if (measure.largest > parameters_.strain_increment_limit)
+    throw NumericalBreakdown("die: correction beyond the r2 limit (strain increment " +
+                             std::to_string(measure.largest) + " at die point " +
+                             std::to_string(measure.point) + ")");
+  body_->commitIncrement(du_, increment_);
+  lambda_ += dlambda_;
+  internal_force_ = body_->internalForce();
+}
+
+void DieModel::revertCorrection() {
+  if (!before_correction_) return;  // at the committed trial's state already
+  body_->restore(before_correction_->body);
+  lambda_ = before_correction_->lambda;
+  internal_force_ = before_correction_->internal_force;
+  before_correction_.reset();
 }
 
 // The coupler's total contact forces on the top-face points replace the die's own sum of
@@ -261,8 +312,7 @@ Summary DieModel::summary() const {
   Summary s;
   s["stroke"] = stroke_;
   s["piston_force"] = pistonForce();
-  const double scale = std::max(internal_force_.norm(), 1e-300);
-  s["residual_norm"] = internal_force_.norm() > 0 ? outOfBalance().norm() / scale : 0.0;
+  s["residual_norm"] = residualNorm();
   s["die_top_force_z"] = -lambda_(Eigen::seq(1, Eigen::last, 2)).sum();
   s["die_strain_increment"] = last_strain_increment_;
   // The smallest det F, and the volume-weighted mean pressure -tr(sigma)/3 to set against the

@@ -19,6 +19,7 @@
 #include <Eigen/Dense>
 #include <Eigen/Sparse>
 #include <memory>
+#include <optional>
 
 #include "base/CoupledParticipant.hpp"
 #include "base/SceneParameters.hpp"
@@ -37,6 +38,13 @@ class DieModel final : public CoupledParticipant {
   Recovery recover(const Eigen::VectorXd& interface_increment) override;
   void setContactForces(const Eigen::VectorXd& point_forces) override;
   Summary commit(double r_min) override;
+  // Equilibrium iteration with this increment's factorisation: R = the out-of-balance force of
+  // the current state, u0 = K^-1 R, g_c = S Gm u0; the correction d then as recover()'s
+  // dlambda = S (d - Gm u0), du = u0 + Y dlambda, applied in full.
+  CorrectionSystem condenseCorrection() override;
+  void applyCorrection(const Eigen::VectorXd& interface_correction) override;
+  void revertCorrection() override;
+  Summary currentSummary() const override { return summary(); }
   // <folder>/die_<tag>.csv: per node the reference and current position, the physical
   // displacement u^h(X_I), and the stress and equivalent strain of the nearest material point.
   void writeOutput(const OutputRequest& request) override;
@@ -56,7 +64,9 @@ class DieModel final : public CoupledParticipant {
  private:
   void setUpBoundaryRing();
   Eigen::VectorXd outOfBalance() const;
+  double residualNorm() const;
   void factorize(const std::string& context);
+  CondensedSystem condenseTangent(const std::string& context);
 
   DieParameters parameters_;
   bool write_vtk_ = false;  // scene output { vtk: true }
@@ -84,6 +94,12 @@ class DieModel final : public CoupledParticipant {
   Eigen::VectorXd internal_force_;
   double last_strain_increment_ = 0;
   double last_r_min_ = 1;  // the last committed r_min (residual-force correction)
+  // The state before the last applyCorrection().
+  struct Saved {
+    AxisymmetricEfgBody::State body;
+    Eigen::VectorXd lambda, internal_force;
+  };
+  std::optional<Saved> before_correction_;
 };
 
 }  // namespace flexdie

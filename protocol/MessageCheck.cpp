@@ -119,6 +119,36 @@ class Checker {
           size(envelope_.commit().contact_forces_size(), 2u * m, "commit.contact_forces");
         finite(envelope_.commit().contact_forces(), "commit.contact_forces");
         break;
+      case wire::Envelope::kCorrection: {
+        const auto& c = envelope_.correction();
+        size(c.g_size(), n, "correction.g");
+        finite(c.g(), "correction.g");
+        geometry(c.geometry(), "correction.geometry", n, m);
+        if (!std::isfinite(c.residual_norm())) fail("correction.residual_norm is not finite");
+        if (c.s().rows() != 0 || c.s().cols() != 0) {
+          if (c.s().rows() != n || c.s().cols() != n)
+            fail("correction.s is " + std::to_string(c.s().rows()) + " x " +
+                 std::to_string(c.s().cols()) + ", expected " + std::to_string(n) + " x " +
+                 std::to_string(n) + " or empty");
+          size(c.s().values_size(), std::size_t(n) * n, "correction.s.values");
+          finite(c.s().values(), "correction.s.values");
+        }
+        break;
+      }
+      case wire::Envelope::kCorrectionIncrement: {
+        const auto& i = envelope_.correction_increment();
+        size(i.dx_size(), n, "correction_increment.dx");
+        finite(i.dx(), "correction_increment.dx");
+        if (i.contact_forces_size() != 0)
+          size(i.contact_forces_size(), 2u * m, "correction_increment.contact_forces");
+        finite(i.contact_forces(), "correction_increment.contact_forces");
+        break;
+      }
+      case wire::Envelope::kSettle:
+        if (envelope_.settle().contact_forces_size() != 0)
+          size(envelope_.settle().contact_forces_size(), 2u * m, "settle.contact_forces");
+        finite(envelope_.settle().contact_forces(), "settle.contact_forces");
+        break;
       case wire::Envelope::kCommitted:
         for (const auto& [name, value] : envelope_.committed().summary())
           if (!std::isfinite(value)) fail("committed.summary['" + name + "'] is not finite");

@@ -19,6 +19,13 @@ ParticipantClient::ParticipantClient(Channel& channel, std::string run_id, doubl
 
 wire::Envelope ParticipantClient::expect(wire::Envelope::BodyCase body, const char* what) {
   wire::Envelope e = channel_.receive(timeout_s_);
+  check(e, {body}, what);
+  return e;
+}
+
+void ParticipantClient::check(const wire::Envelope& e,
+                              std::initializer_list<wire::Envelope::BodyCase> bodies,
+                              const char* what) const {
   if (e.has_abort()) {
     const std::string aborted = "the coupler aborted the run at increment " +
                                 std::to_string(e.increment()) + ": " + e.abort().reason();
@@ -32,11 +39,11 @@ wire::Envelope ParticipantClient::expect(wire::Envelope::BodyCase body, const ch
     }
     throw UserError(aborted);
   }
-  if (e.body_case() != body && !(body == wire::Envelope::kBeginIncrement && e.has_finish()))
+  const bool expected = std::find(bodies.begin(), bodies.end(), e.body_case()) != bodies.end();
+  if (!expected && !(*bodies.begin() == wire::Envelope::kBeginIncrement && e.has_finish()))
     throw UserError("protocol error at increment " + std::to_string(increment_) + ": expected " +
                     what + " from the coupler, got message type " +
                     std::to_string(static_cast<int>(e.body_case())));
-  return e;
 }
 
 std::string ParticipantClient::connect(const CoupledParticipant& participant) {
@@ -106,8 +113,14 @@ long ParticipantClient::exchange(CoupledParticipant& participant) {
       Summary summary = participant.commit(commit.commit().r_min());
       if (commit.commit().contact_forces_size() > 0)
         participant.setContactForces(toVector(commit.commit().contact_forces()));
-      for (const auto& tag : commit.commit().output_tags())
-        participant.writeOutput({tag, output_folder_});
+      std::vector<std::string> tags(commit.commit().output_tags().begin(),
+                                    commit.commit().output_tags().end());
+      if (commit.commit().equilibrium_iteration()) {
+        tags = iterateEquilibrium(participant);
+        Summary current = participant.currentSummary();
+        for (auto& [name, value] : current) summary[name] = value;
+      }
+      for (const auto& tag : tags) participant.writeOutput({tag, output_folder_});
       if (assembly_s >= 0) {
         summary["time.assembly_s"] = assembly_s;
         summary["time.condensation_s"] = std::max(0.0, t_condense - assembly_s);
@@ -132,6 +145,47 @@ long ParticipantClient::exchange(CoupledParticipant& participant) {
     } catch (...) {
     }
     throw;
+  }
+}
+
+// Correction -> (CorrectionIncrement -> Correction)* -> Settle; returns Settle's output tags.
+std::vector<std::string> ParticipantClient::iterateEquilibrium(CoupledParticipant& participant) {
+  std::string diverged;
+  for (;;) {
+    const CorrectionSystem system = participant.condenseCorrection();
+    wire::Envelope correction;
+    auto& c = *correction.mutable_correction();
+    c.set_diverged(diverged);
+    assign(system.g, *c.mutable_g());
+    toWire(system.geometry, *c.mutable_geometry());
+    c.set_residual_norm(system.residual_norm);
+    if (system.S) {
+      toWire(*system.S, *c.mutable_s());
+      c.set_symmetric(system.symmetric);
+    }
+    channel_.send(correction, increment_);
+
+    const wire::Envelope e = channel_.receive(timeout_s_);
+    check(e, {wire::Envelope::kCorrectionIncrement, wire::Envelope::kSettle},
+          "CorrectionIncrement or Settle");
+    if (e.has_correction_increment()) {
+      try {
+        participant.applyCorrection(toVector(e.correction_increment().dx()));
+      } catch (const NumericalBreakdown& breakdown) {
+        // The committed trial's state is intact: the iteration diverged, not the run.
+        participant.revertCorrection();
+        diverged = breakdown.what();
+        continue;
+      }
+      if (e.correction_increment().contact_forces_size() > 0)
+        participant.setContactForces(toVector(e.correction_increment().contact_forces()));
+      continue;
+    }
+    const auto& settle = e.settle();
+    if (settle.revert()) participant.revertCorrection();
+    if (settle.contact_forces_size() > 0)
+      participant.setContactForces(toVector(settle.contact_forces()));
+    return {settle.output_tags().begin(), settle.output_tags().end()};
   }
 }
 

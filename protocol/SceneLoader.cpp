@@ -347,6 +347,8 @@ void readCoupling(const SceneReader& in, const Node& root, SceneParameters& scen
         in.number(n, "max_penetration_fraction", {1e-6, 1.0}, num.max_penetration_fraction);
     num.handshake_timeout_s = in.number(n, "handshake_timeout_s", kPositive, num.handshake_timeout_s);
     num.reply_timeout_s = in.number(n, "reply_timeout_s", {0, kInf}, num.reply_timeout_s);
+    num.equilibrium_iterations =
+        in.integer(n, "equilibrium_iterations", {0, 10}, num.equilibrium_iterations);
   }
 }
 

@@ -137,17 +137,8 @@ Eigen::VectorXd SheetModel::prescribedIncrements(const IncrementLoad& load) cons
 // trial right-hand side (residual correction, pressure increment, prescribed motions).
 void SheetModel::assembleTrial(const IncrementLoad& load, Eigen::SparseMatrix<double>& K,
                                Eigen::VectorXd& f_hat, Eigen::VectorXd& rhs) {
-  const int N = body_.dofCount();
-  Triplets kt, kp;
   Eigen::VectorXd f_int;
-  f_hat = Eigen::VectorXd::Zero(N);
-  body_.assembleInternal(&kt, &f_int);
-  if (control_ != FollowerPressureControl::None) {
-    body_.assemblePressure(&kp, &f_hat);
-    for (auto& t : kp) kt.emplace_back(t.row(), t.col(), -pressure_ * t.value());
-  }
-  K.resize(N, N);
-  K.setFromTriplets(kt.begin(), kt.end());
+  assembleTangent(K, f_hat, f_int);
   trial_dq_ = prescribedIncrements(load);
   // The coupler scales the whole trial by r_min: divide the out-of-balance force by the last
   // committed r_min (clamped) so that about all of it is removed in this increment. (The sheet's
@@ -156,6 +147,21 @@ void SheetModel::assembleTrial(const IncrementLoad& load, Eigen::SparseMatrix<do
   const double amplification = 1.0 / correctionStepEstimate(expected_step_fraction_);
   rhs = amplification * (pressure_ * f_hat + interface_force_ - f_int) - K * trial_dq_;
   if (control_ == FollowerPressureControl::Pressure) rhs += load.pressure_increment * f_hat;
+}
+
+// K = K_int - p K_p on all 3N DOFs at the current state, the unit pressure load f_hat and f_int.
+void SheetModel::assembleTangent(Eigen::SparseMatrix<double>& K, Eigen::VectorXd& f_hat,
+                                 Eigen::VectorXd& f_int) {
+  const int N = body_.dofCount();
+  Triplets kt, kp;
+  f_hat = Eigen::VectorXd::Zero(N);
+  body_.assembleInternal(&kt, &f_int);
+  if (control_ != FollowerPressureControl::None) {
+    body_.assemblePressure(&kp, &f_hat);
+    for (auto& t : kp) kt.emplace_back(t.row(), t.col(), -pressure_ * t.value());
+  }
+  K.resize(N, N);
+  K.setFromTriplets(kt.begin(), kt.end());
 }
 
 // The reduced system on the free DOFs, bordered by dp under pole-rise control.
@@ -246,7 +252,10 @@ Summary SheetModel::commit(double r_min) {
   if (!(r_min > 0) || !std::isfinite(r_min))
     throw NumericalBreakdown("sheet: step fraction r_min = " + std::to_string(r_min) +
                              " not positive/finite, increment " + std::to_string(load_.increment));
-  body_.advance(r_min * trial_dq_, load_.increment);
+  increment_start_ = body_;
+  step_dq_ = r_min * trial_dq_;
+  body_.advance(step_dq_, load_.increment);
+  before_correction_.reset();
   expected_step_fraction_ = r_min;
   pressure_ += r_min * trial_dp_;
   for (size_t j = 0; j < interface_unknowns_.size(); ++j)
@@ -254,7 +263,13 @@ Summary SheetModel::commit(double r_min) {
   ++increment_;
   condensed_ = recovered_ = false;
 
-  // Out-of-balance force of the new committed state, relative to the external forces.
+  outOfBalance();
+  return summary();
+}
+
+// R = p f_hat + F_c - f_int of the current state on all 3N DOFs; sets the residual norm
+// |R| / |f_ext| over the free DOFs.
+Eigen::VectorXd SheetModel::outOfBalance() {
   Eigen::VectorXd f_int, f_hat = Eigen::VectorXd::Zero(body_.dofCount());
   body_.assembleInternal(nullptr, &f_int);
   if (control_ != FollowerPressureControl::None) body_.assemblePressure(nullptr, &f_hat);
@@ -265,7 +280,70 @@ Summary SheetModel::commit(double r_min) {
     den += f_ext(dof) * f_ext(dof);
   }
   last_residual_norm_ = den > 0 ? std::sqrt(num / den) : std::sqrt(num);
-  return summary();
+  return f_ext - f_int;
+}
+
+// The sheet's tangent is cheap and changes where points yield inside the step (an r1 step of
+// 0.01 carries them past the yield point with the elastic modulus): it is assembled and condensed
+// again at the current state (Newton for the sheet, modified Newton for the die).
+CorrectionSystem SheetModel::condenseCorrection() {
+  const Eigen::VectorXd R = outOfBalance();
+  CorrectionSystem c;
+  c.residual_norm = last_residual_norm_;
+  c.geometry = interfaceGeometry();
+  body_.classifyPoints();
+  Eigen::SparseMatrix<double> K;
+  Eigen::VectorXd f_hat, f_int;
+  assembleTangent(K, f_hat, f_int);
+  IncrementLoad hold = load_;  // no load; under pole-rise control the pole is held (dh = 0)
+  hold.stroke_increment = hold.pressure_increment = hold.control_increment = 0;
+  buildReducedSystem(hold, K, f_hat, R);
+  schur_.condense(
+      system_.K, system_.f, system_.interface,
+      "sheet tangent (equilibrium iteration), increment " + std::to_string(load_.increment));
+  c.g = schur_.g();
+  c.S = schur_.S();
+  c.symmetric = pressure_unknown_ < 0 && isSymmetric(system_.K, 1e-10);
+  if (c.symmetric) *c.S = 0.5 * (*c.S + c.S->transpose()).eval();
+  return c;
+}
+
+void SheetModel::applyCorrection(const Eigen::VectorXd& x) {
+  if (!before_correction_)  // the committed trial's state
+    before_correction_ = Saved{body_, pressure_, interface_force_, last_residual_norm_, step_dq_};
+  if (!x.allFinite() || x.size() != Eigen::Index(interface_unknowns_.size()))
+    throw NumericalBreakdown("sheet: interface correction of size " + std::to_string(x.size()) +
+                             " not finite or of the wrong size, increment " +
+                             std::to_string(load_.increment));
+  const Eigen::VectorXd y = schur_.recover(x);
+  Eigen::VectorXd dq = Eigen::VectorXd::Zero(body_.dofCount());
+  for (size_t u = 0; u < dof_of_unknown_.size(); ++u) dq(dof_of_unknown_[u]) = y(Eigen::Index(u));
+  // A correction larger than an admissible step (r2, r3) is a diverging iteration.
+  for (const StepLimit& limit : body_.stepLimits(dq))
+    if ((limit.kind == "r2" || limit.kind == "r3") && limit.value < 1)
+      throw NumericalBreakdown("sheet: correction beyond the " + limit.kind + " limit (r = " +
+                               std::to_string(limit.value) + ", " + limit.where + ")");
+  // The stress update from the increment's start with the whole step (trial and corrections so
+  // far), as an implicit scheme's return mapping: applied on its own, a correction would unload
+  // every plastic point it strains backwards, with the elastic modulus against the tangent's
+  // elastoplastic one (the hydraulic bulge: the residual grew 13 x per correction).
+  step_dq_ += dq;
+  body_ = *increment_start_;
+  body_.advance(step_dq_, load_.increment);
+  if (pressure_unknown_ >= 0) pressure_ += y(pressure_unknown_);
+  const Eigen::VectorXd f_c = schur_.S() * x - schur_.g();
+  for (size_t j = 0; j < interface_unknowns_.size(); ++j)
+    interface_force_(dof_of_unknown_[interface_unknowns_[j]]) += f_c(Eigen::Index(j));
+}
+
+void SheetModel::revertCorrection() {
+  if (!before_correction_) return;  // at the committed trial's state already
+  body_ = before_correction_->body;
+  pressure_ = before_correction_->pressure;
+  interface_force_ = before_correction_->interface_force;
+  last_residual_norm_ = before_correction_->residual_norm;
+  step_dq_ = before_correction_->step_dq;
+  before_correction_.reset();
 }
 
 void SheetModel::setContactForces(const Eigen::VectorXd& point_forces) {

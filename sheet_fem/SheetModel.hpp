@@ -21,6 +21,7 @@
 
 #include <Eigen/Dense>
 #include <Eigen/Sparse>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -45,6 +46,13 @@ class SheetModel : public CoupledParticipant {
   // node, so also the pole's u_z under pole-rise control, which G does not carry.
   void setContactForces(const Eigen::VectorXd& point_forces) override;
   void writeOutput(const OutputRequest& request) override;
+  // Equilibrium iteration with this increment's factorisation: the out-of-balance force R of the
+  // current state as the reduced right-hand side (pole held under pole-rise control), condensed;
+  // the correction recovered and applied in full like a trial step.
+  CorrectionSystem condenseCorrection() override;
+  void applyCorrection(const Eigen::VectorXd& interface_correction) override;
+  void revertCorrection() override;
+  Summary currentSummary() const override { return summary(); }
 
   // ---- state and diagnostics ----
   const SheetBody& body() const { return body_; }
@@ -70,9 +78,12 @@ class SheetModel : public CoupledParticipant {
   Eigen::VectorXd prescribedIncrements(const IncrementLoad& load) const;
   void assembleTrial(const IncrementLoad& load, Eigen::SparseMatrix<double>& K,
                      Eigen::VectorXd& f_hat, Eigen::VectorXd& rhs);
+  void assembleTangent(Eigen::SparseMatrix<double>& K, Eigen::VectorXd& f_hat,
+                       Eigen::VectorXd& f_int);
   void buildReducedSystem(const IncrementLoad& load, const Eigen::SparseMatrix<double>& K,
                           const Eigen::VectorXd& f_hat, const Eigen::VectorXd& rhs);
   Summary summary() const;
+  Eigen::VectorXd outOfBalance();
 
   SheetParameters p_;
   SheetBody body_;
@@ -100,6 +111,17 @@ class SheetModel : public CoupledParticipant {
   double trial_dp_ = 0;
   Eigen::VectorXd trial_interface_force_;  // f_c = S x - g
   bool condensed_ = false, recovered_ = false;
+  // The state before the last applyCorrection().
+  struct Saved {
+    SheetBody body;
+    double pressure;
+    Eigen::VectorXd interface_force;
+    double residual_norm;
+    Eigen::VectorXd step_dq;
+  };
+  std::optional<SheetBody> increment_start_;  // the state before the last commit
+  Eigen::VectorXd step_dq_;                   // the DOF increment since then (all 3N DOFs)
+  std::optional<Saved> before_correction_;
 };
 
 }  // namespace flexdie

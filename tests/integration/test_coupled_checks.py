@@ -134,6 +134,44 @@ class CoarseSceneB(CoupledChecks, unittest.TestCase):
         self.assertLessEqual(max(r["contact.chatter"] for r in self.rows), 1)
 
 
+class EquilibriumIteration(unittest.TestCase):
+    """numerics.equilibrium_iterations: 4 on coarse scene A's first 8 increments
+    (scenes/equilibrium_iteration_a.textproto). residual_norm.committed is the out-of-balance
+    force the static-explicit trial step leaves (0.71 in increment 1: the clamp element's
+    membrane stretch, second order in the step); residual_norm is what is left after the
+    iteration (Newton for the sheet, modified Newton for the die, whose hyperelastic tangent
+    hardly changes within a step; it stops below 1e-5). Increments 1-3 are elastic: measured
+    1.5e-8 to 5e-8, bound 1e-6 (20 x above, 10^5 x below the trial's). In increments 4-7 the
+    clamp element yields inside the step (r1): the sheet redoes its stress update from the
+    increment's start with the whole step, as an implicit return mapping would, and the
+    iteration leaves 4e-8 to 7.4e-6; bound 1e-4. (Applying each correction as an increment of
+    its own unloaded the plastic points it strained backwards and left 2.6e-5 to 0.22.)
+    Increment 8 is the end: no iteration on a landing increment, whose h must stay where r_out
+    put it. A run with no iteration is the paper's scheme, checked by the classes above."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.rows = run(os.path.join(SCENES, "equilibrium_iteration_a.textproto"),
+                       tempfile.mkdtemp(prefix="flexdie_equilibrium_"))
+
+    def test_elastic_steps_converge_to_round_off(self):
+        for r in self.rows[:3]:
+            with self.subTest(increment=r["increment"]):
+                self.assertGreater(r["residual_norm.committed"], 0.2)
+                self.assertLess(r["residual_norm"], 1e-6)
+                self.assertEqual(r["equilibrium.reverted"], 0)
+
+    def test_steps_through_yield_converge_below_1e_4(self):
+        for r in self.rows[3:7]:
+            with self.subTest(increment=r["increment"]):
+                self.assertGreater(r["residual_norm.committed"], 0.05)
+                self.assertLess(r["residual_norm"], 1e-4)
+
+    def test_no_iteration_on_the_landing_increment(self):
+        self.assertEqual(len(self.rows), 8)
+        self.assertEqual(self.rows[-1]["residual_norm.committed"], "")
+
+
 class Sensitivity(unittest.TestCase):
     """Variants of the coarse scene written next to their output; pole thickness at h = 8."""
 

@@ -17,6 +17,8 @@ import zmq
 
 import coupling_pb2 as wire
 
+PROTOCOL_VERSION = 2  # protocol/Version.hpp, docs/protocol.md
+
 BIN = os.environ["FLEXDIE_BIN"]
 SCENES = os.path.join(os.environ["FLEXDIE_SOURCE"], "tests", "integration", "scenes")
 COUPLER = os.path.join(BIN, "flexdie-coupler")
@@ -79,7 +81,7 @@ class KilledParticipant(unittest.TestCase):
         self.assertGreaterEqual(kept, 20)
         with open(history) as f:
             last = f.read().splitlines()[-1]
-        self.assertEqual(len(last.split(",")), 29, "the last history row is complete")
+        self.assertEqual(len(last.split(",")), 34, "the last history row is complete")
         print(f"killed {victim}: coupler exited after {elapsed:.2f} s, history kept {kept} rows")
 
     def test_killing_the_cpp_participant_stops_the_run(self):
@@ -100,7 +102,7 @@ class FakePeer:
         self.socket.connect(endpoint)
         self.role = role
 
-    def send(self, envelope, version=1, increment=0):
+    def send(self, envelope, version=PROTOCOL_VERSION, increment=0):
         envelope.protocol_version = version
         envelope.sender = self.role
         envelope.increment = increment
@@ -113,7 +115,7 @@ class FakePeer:
         e.ParseFromString(self.socket.recv())
         return e
 
-    def hello(self, version=1):
+    def hello(self, version=PROTOCOL_VERSION):
         e = wire.Envelope()
         e.hello.role = self.role
         e.hello.run_id = "single_chain"
@@ -167,11 +169,11 @@ class MalformedMessages(unittest.TestCase):
     def test_wrong_protocol_version_is_rejected_in_the_handshake(self):
         coupler, endpoint = self.start_coupler()
         peer = FakePeer(endpoint)
-        peer.hello(version=2)
+        peer.hello(version=PROTOCOL_VERSION + 1)
         err = self.finish(coupler)
         peer.close()
         self.assertIn("message from 'left'", err)
-        self.assertIn("protocol_version is 2", err)
+        self.assertIn("protocol_version is %d" % (PROTOCOL_VERSION + 1), err)
 
     def run_with_bad_condensed(self, envelope, expected):
         coupler, endpoint = self.start_coupler()

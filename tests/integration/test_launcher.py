@@ -43,7 +43,10 @@ class FlexdieRun(unittest.TestCase):
                           "die_min_jacobian", "seconds.increment", "seconds.sheet",
                           "seconds.die", "contact.slipping", "contact.resolves",
                           "interface.unknowns", "interface.condition", "bytes.increment",
-                          "seconds.interface_solve", "seconds.coupler_waiting"])
+                          "seconds.interface_solve", "seconds.coupler_waiting",
+                          "residual_norm.committed", "equilibrium.corrections",
+                          "equilibrium.reverted", "equilibrium.diverged",
+                          "seconds.equilibrium"])
         self.assertEqual(history[0]["h"], "")  # the stand-in has no bulge height
         record = json.load(open(os.path.join(out, "run.json")))
         self.assertTrue(record["completed"])

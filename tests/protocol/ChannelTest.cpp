@@ -10,6 +10,7 @@
 
 #include "base/Error.hpp"
 #include "protocol/InprocChannel.hpp"
+#include "protocol/Version.hpp"
 #include "protocol/WireConversion.hpp"
 #include "protocol/ZmqChannel.hpp"
 
@@ -113,14 +114,15 @@ TYPED_TEST(ChannelTest, CondensedTravelsExactlyWithRowMajorMatrices) {
 TYPED_TEST(ChannelTest, WrongProtocolVersionIsRejectedNamingFieldAndSender) {
   Link link = TypeParam::connect();
   wire::Envelope e = condensed(2, 3);
-  e.set_protocol_version(2);
+  e.set_protocol_version(kProtocolVersion + 1);
   e.set_sender("sheet");
   link.participant->sendRaw(e.SerializeAsString());
   try {
     link.coupler->receive(5.0);
-    FAIL() << "accepted a version-2 message";
+    FAIL() << "accepted a message of another protocol version";
   } catch (const UserError& error) {
-    EXPECT_NE(std::string(error.what()).find("protocol_version is 2"), std::string::npos) << error.what();
+    const std::string other = "protocol_version is " + std::to_string(kProtocolVersion + 1);
+    EXPECT_NE(std::string(error.what()).find(other), std::string::npos) << error.what();
     EXPECT_NE(std::string(error.what()).find("'sheet'"), std::string::npos) << error.what();
   }
 }
@@ -135,6 +137,29 @@ TYPED_TEST(ChannelTest, WrongSizesAreRejectedNamingTheField) {
     const std::string what = error.what();
     EXPECT_NE(what.find("condensed.s is 3 x 3, expected 2 x 2"), std::string::npos) << what;
     EXPECT_NE(what.find("increment 4"), std::string::npos) << what;
+  }
+}
+
+// The equilibrium iteration's Correction: g of the declared n, and S either absent or n x n.
+TYPED_TEST(ChannelTest, CorrectionSizesAreChecked) {
+  Link link = TypeParam::connect();
+  wire::Envelope e;
+  auto& c = *e.mutable_correction();
+  *c.mutable_geometry() = condensed(2, 3).condensed().geometry();
+  c.add_g(1.0);
+  c.add_g(2.0);
+  link.participant->send(e, 7);
+  EXPECT_TRUE(link.coupler->receive(5.0).has_correction());  // no S: the increment's holds
+  toWire(Eigen::MatrixXd::Identity(3, 3), *c.mutable_s());
+  link.participant->send(e, 7);
+  try {
+    link.coupler->receive(5.0);
+    FAIL() << "accepted a 3 x 3 correction.s from a peer with n = 2";
+  } catch (const UserError& error) {
+    const std::string what = error.what();
+    EXPECT_NE(what.find("correction.s is 3 x 3, expected 2 x 2 or empty"), std::string::npos)
+        << what;
+    EXPECT_NE(what.find("increment 7"), std::string::npos) << what;
   }
 }
 
