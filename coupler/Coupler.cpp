@@ -199,9 +199,10 @@ void Coupler::step(RMinimumControl& control, bool& ends) {
   if (ends) decision.output_tags.push_back("final");
 
   // Not on an increment that lands on a reported value or the end: a correction would move h
-  // (under stroke control) off the value r_out landed on.
+  // (under stroke control) off the value r_out landed on. Nor while backing off after undone
+  // iterations (where they are undone, they mostly are again: the die's crushed corner).
   const bool iterate = scene_.numerics.equilibrium_iterations > 0 && decision.output_tags.empty() &&
-                       !ends && decision.controlling_kind != "r_out";
+                       !ends && decision.controlling_kind != "r_out" && increment_ >= iterate_from_;
   wire::Envelope commit;
   commit.mutable_commit()->set_r_min(decision.r_min);
   commit.mutable_commit()->set_controlling_limit(decision.controlling);
@@ -242,6 +243,12 @@ void Coupler::step(RMinimumControl& control, bool& ends) {
     merged_["seconds." + peer.role] = busy;
   }
   if (iterate) {
+    // Back-off: after k undone iterations in a row, skip the next 2^(k-1) increments (at most
+    // kMaxEquilibriumBackoff); a kept one resets it.
+    failed_iterations_ = iteration.reverted ? failed_iterations_ + 1 : 0;
+    if (failed_iterations_ > 0)
+      iterate_from_ = increment_ + 1 +
+                      std::min<long>(kMaxEquilibriumBackoff, 1L << std::min(failed_iterations_ - 1, 20));
     merged_["residual_norm.committed"] = iteration.residual_before;
     merged_["equilibrium.corrections"] = iteration.accepted;
     merged_["equilibrium.reverted"] = iteration.reverted ? 1.0 : 0.0;

@@ -109,6 +109,10 @@ class Coupler {
   double seconds_waited_ = 0;  // time spent waiting for messages so far [s]
   double last_progress_s_ = -1e9;  // when the last progress line was printed (not a terminal)
   long increment_ = 0;
+  // Equilibrium iteration back-off (Coupler::step).
+  static constexpr long kMaxEquilibriumBackoff = 64;
+  int failed_iterations_ = 0;  // undone iterations in a row
+  long iterate_from_ = 0;      // the next increment that may iterate
   std::chrono::steady_clock::time_point start_;
   static inline volatile std::sig_atomic_t stop_signal_ = 0;
 };

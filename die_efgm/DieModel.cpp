@@ -222,8 +222,8 @@ Summary DieModel::commit(double r_min) {
 CorrectionSystem DieModel::condenseCorrection() {
   CorrectionSystem c;
   c.residual_norm = residualNorm();
-  const Eigen::VectorXd R = outOfBalance();
-  u0_ = solver_.solve(R);
+  f_ = outOfBalance();
+  u0_ = solver_.solve(f_);
   d0_ = Gm_ * u0_;
   c.g = S_ * d0_;
   c.geometry = interfaceGeometry();

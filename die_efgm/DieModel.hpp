@@ -57,9 +57,10 @@ class DieModel final : public CoupledParticipant {
   double boundaryVolume0() const { return boundary_volume0_; }  // initial
   Summary summary() const;
   const Eigen::SparseMatrix<double>& stiffness() const { return K_; }  // K of the last condense
-  const Eigen::VectorXd& rightHandSide() const { return f_; }          // f of the last condense
+  const Eigen::VectorXd& rightHandSide() const { return f_; }  // f of the last condense(Correction)
   const Eigen::SparseMatrix<double>& interfaceMap() const { return Gm_; }
-  const Eigen::VectorXd& trialNodalIncrement() const { return du_; }  // du of the last recover
+  // du of the last recover() or applyCorrection().
+  const Eigen::VectorXd& trialNodalIncrement() const { return du_; }
 
  private:
   void setUpBoundaryRing();

@@ -315,7 +315,8 @@ void SheetModel::applyCorrection(const Eigen::VectorXd& x) {
     throw NumericalBreakdown("sheet: interface correction of size " + std::to_string(x.size()) +
                              " not finite or of the wrong size, increment " +
                              std::to_string(load_.increment));
-  const Eigen::VectorXd y = schur_.recover(x);
+  solution_ = schur_.recover(x);
+  const Eigen::VectorXd& y = solution_;
   Eigen::VectorXd dq = Eigen::VectorXd::Zero(body_.dofCount());
   for (size_t u = 0; u < dof_of_unknown_.size(); ++u) dq(dof_of_unknown_[u]) = y(Eigen::Index(u));
   // A correction larger than an admissible step (r2, r3) is a diverging iteration.

@@ -61,7 +61,7 @@ class SheetModel : public CoupledParticipant {
   long committedIncrements() const { return increment_; }
   FollowerPressureControl pressureControl() const { return control_; }
 
-  // The uncondensed system of the last condense() (for exactness checks): K y = f with the
+  // The uncondensed system of the last condense() or condenseCorrection() (exactness checks): K y = f with the
   // unknowns listed in `unknown_names`, and the positions of the interface DOFs among them.
   struct ReducedSystem {
     Eigen::SparseMatrix<double> K;
@@ -70,7 +70,7 @@ class SheetModel : public CoupledParticipant {
     std::vector<std::string> unknown_names;
   };
   const ReducedSystem& lastSystem() const { return system_; }
-  // The reduced-system solution of the last recover().
+  // The reduced-system solution of the last recover() or applyCorrection().
   const Eigen::VectorXd& lastSolution() const { return solution_; }
 
  private:

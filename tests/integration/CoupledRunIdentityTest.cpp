@@ -1,4 +1,6 @@
-// Identities of a coupled forming run with contact (1) and (2) below.
+// Identities of a coupled forming run with contact:
+// (2) partitioned = monolithic in every increment, (3) the same for the equilibrium correction
+// (both below, at their tests), and
 // (1) Partitioned three-process run = in-process run, for a coupled forming scene with contact
 // (coarse scene A, tests/integration/scenes/coarse_scene_a.textproto, to h = 8): the same sheet
 // and die classes in threads joined by in-memory channels, against flexdie-coupler --launch with
@@ -91,16 +93,69 @@ TEST(CoupledRunIdentity, ThreeProcessesEqualTheInProcessRunOnCoarseSceneA) {
   EXPECT_NEAR(b.back()[2], 8.0, 1e-9 * 8);
 }
 
+// The monolithic solve of the last condensed system (trial or correction): the sheet's reduced
+// system and the die's full system side by side, joined by the contact matrix on the stacked
+// point displacements D = B z,
+//   (blockdiag(K_sheet, K_die) + B^T Kc B) z = [f_sheet; f_die] + B^T fc,
+// B = [G_sheet E_sheet, 0; 0, G_die] (E_sheet picks the interface unknowns).
+Eigen::VectorXd monolithicSolve(const SheetModel& sheet, const DieModel& die,
+                                const Eigen::SparseMatrix<double>& Gs,
+                                const Eigen::SparseMatrix<double>& Gd, const ContactContribution& c) {
+  const auto& S = sheet.lastSystem();
+  const Eigen::SparseMatrix<double>& Kd = die.stiffness();
+  const Eigen::Index ns = S.K.rows(), nd = Kd.rows(), ms = Gs.rows(), md = Gd.rows();
+  Eigen::SparseMatrix<double> E(Eigen::Index(S.interface.size()), ns);
+  std::vector<Eigen::Triplet<double>> t;
+  for (std::size_t j = 0; j < S.interface.size(); ++j) t.emplace_back(Eigen::Index(j), S.interface[j], 1.0);
+  E.setFromTriplets(t.begin(), t.end());
+  const Eigen::SparseMatrix<double> Bs = Gs * E, Bd = Gd * die.interfaceMap();
+  t.clear();
+  for (int k = 0; k < Bs.outerSize(); ++k)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(Bs, k); it; ++it)
+      t.emplace_back(it.row(), it.col(), it.value());
+  for (int k = 0; k < Bd.outerSize(); ++k)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(Bd, k); it; ++it)
+      t.emplace_back(ms + it.row(), ns + it.col(), it.value());
+  Eigen::SparseMatrix<double> B(ms + md, ns + nd), K(ns + nd, ns + nd);
+  B.setFromTriplets(t.begin(), t.end());
+  t.clear();
+  for (int k = 0; k < S.K.outerSize(); ++k)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(S.K, k); it; ++it)
+      t.emplace_back(it.row(), it.col(), it.value());
+  for (int k = 0; k < Kd.outerSize(); ++k)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(Kd, k); it; ++it)
+      t.emplace_back(ns + it.row(), ns + it.col(), it.value());
+  K.setFromTriplets(t.begin(), t.end());
+  K += Eigen::SparseMatrix<double>(B.transpose() * c.K * B);
+  Eigen::VectorXd f(ns + nd);
+  f << S.f, die.rightHandSide();
+  f += B.transpose() * c.f;
+  SparseSolver monolithic;
+  monolithic.factorize(K, Symmetry::General, "monolithic identity test");
+  return monolithic.solve(f);
+}
+
+double relativeDifference(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+  return (a - b).norm() / b.norm();
+}
+
 // Partitioned = monolithic over the whole coarse run: the participants are driven as the
 // coupler drives them (condense, interface solve with contact and its state switches, recover,
 // R-minimum, commit, contact totals), and in every increment the same increment is also solved
-// monolithically, without condensation: the sheet's reduced system and the die's full system
-// side by side, joined by the contact matrix on the stacked point displacements D = B z,
-//   (blockdiag(K_sheet, K_die) + B^T Kc B) z = [f_sheet; f_die] + B^T fc,
-// B = [G_sheet E_sheet, 0; 0, G_die] (E_sheet picks the interface unknowns). The Schur
-// complements are exact, so every participant's trial increment must agree; asserted 1e-8
+// monolithically, without condensation (monolithicSolve). The Schur complements are exact, so every participant's trial increment must agree; asserted 1e-8
 // relative (the penalty makes the coupled matrix ~1e6 times stiffer than the bodies).
-TEST(CoupledRunIdentity, PartitionedEqualsMonolithicInEveryIncrementOfCoarseSceneA) {
+// Drives sheet, die and contact as the coupler does over the first `max_increments` increments
+// of coarse scene A (or to its end) and solves every trial also monolithically; with `correct`,
+// also one equilibrium correction per increment (condenseCorrection, the interface solve with
+// the contact's correction terms, applyCorrection), likewise against its monolithic solve.
+struct IdentityRun {
+  long increments = 0;
+  double h = 0;
+  double worst_trial = 0, worst_correction = 0;
+  std::vector<std::pair<double, double>> residuals;  // per correction: before, after
+};
+
+IdentityRun runCoarseSceneA(long max_increments, bool correct) {
   const SceneParameters scene = loadScene(kScene);
   SheetModel sheet(scene);
   DieModel die(scene);
@@ -108,64 +163,40 @@ TEST(CoupledRunIdentity, PartitionedEqualsMonolithicInEveryIncrementOfCoarseScen
   std::vector<Target> targets = {{"h", *scene.end.bulge_height, "", true}};
   RMinimumControl control(targets);
   std::map<std::string, double> state = {{"h", 0.0}};
-  double worst = 0;
-  long increments = 0;
-  for (bool ends = false; !ends && increments < 400;) {
+  IdentityRun run;
+  auto compare = [&](const Eigen::SparseMatrix<double>& Gs, const Eigen::SparseMatrix<double>& Gd,
+                     const ContactContribution& c, double& worst, const char* what) {
+    const Eigen::VectorXd z = monolithicSolve(sheet, die, Gs, Gd, c);
+    const Eigen::Index ns = sheet.lastSystem().K.rows();
+    const double ds = relativeDifference(z.head(ns), sheet.lastSolution());
+    const double dd = relativeDifference(z.tail(z.size() - ns), die.trialNodalIncrement());
+    EXPECT_LE(ds, 1e-8) << "sheet, " << what << ", increment " << run.increments;
+    EXPECT_LE(dd, 1e-8) << "die, " << what << ", increment " << run.increments;
+    worst = std::max({worst, ds, dd});
+  };
+  auto setContactForces = [&](Eigen::Index points, Eigen::Index sheet_rows) {
+    const Eigen::VectorXd forces = contact.pointForces(points);
+    sheet.setContactForces(forces.head(sheet_rows));
+    die.setContactForces(forces.tail(forces.size() - sheet_rows));
+  };
+  for (bool ends = false; !ends && run.increments < max_increments;) {
     IncrementLoad load;
-    load.increment = ++increments;
+    load.increment = ++run.increments;
     load.stroke_increment = scene.loading.trial_increment;
     CondensedSystem cs = sheet.condense(load), cd = die.condense(load);
-    const Eigen::SparseMatrix<double> Gs = cs.geometry.G, Gd = cd.geometry.G;
     const InterfaceSystem system({"sheet", "die"}, {cs, cd});
     contact.prepare(system);
     InterfaceSolution solution;
     ContactContribution c;
     for (int pass = 0;; ++pass) {
-      ASSERT_LT(pass, 100);
+      EXPECT_LT(pass, 100);
+      if (pass >= 100) return run;
       c = contact.contribution(system);
       solution = system.solve(c, "identity test");
       if (contact.evaluate(solution.point_displacements) == 0) break;
     }
     const Recovery rs = sheet.recover(solution.dx[0]), rd = die.recover(solution.dx[1]);
-
-    // The monolithic solve of the same increment.
-    const auto& S = sheet.lastSystem();
-    const Eigen::SparseMatrix<double>& Kd = die.stiffness();
-    const Eigen::Index ns = S.K.rows(), nd = Kd.rows(), ms = Gs.rows(), md = Gd.rows();
-    Eigen::SparseMatrix<double> E(Eigen::Index(S.interface.size()), ns);
-    std::vector<Eigen::Triplet<double>> t;
-    for (std::size_t j = 0; j < S.interface.size(); ++j) t.emplace_back(Eigen::Index(j), S.interface[j], 1.0);
-    E.setFromTriplets(t.begin(), t.end());
-    const Eigen::SparseMatrix<double> Bs = Gs * E, Bd = Gd * die.interfaceMap();
-    t.clear();
-    for (int k = 0; k < Bs.outerSize(); ++k)
-      for (Eigen::SparseMatrix<double>::InnerIterator it(Bs, k); it; ++it)
-        t.emplace_back(it.row(), it.col(), it.value());
-    for (int k = 0; k < Bd.outerSize(); ++k)
-      for (Eigen::SparseMatrix<double>::InnerIterator it(Bd, k); it; ++it)
-        t.emplace_back(ms + it.row(), ns + it.col(), it.value());
-    Eigen::SparseMatrix<double> B(ms + md, ns + nd), K(ns + nd, ns + nd);
-    B.setFromTriplets(t.begin(), t.end());
-    t.clear();
-    for (int k = 0; k < S.K.outerSize(); ++k)
-      for (Eigen::SparseMatrix<double>::InnerIterator it(S.K, k); it; ++it)
-        t.emplace_back(it.row(), it.col(), it.value());
-    for (int k = 0; k < Kd.outerSize(); ++k)
-      for (Eigen::SparseMatrix<double>::InnerIterator it(Kd, k); it; ++it)
-        t.emplace_back(ns + it.row(), ns + it.col(), it.value());
-    K.setFromTriplets(t.begin(), t.end());
-    K += Eigen::SparseMatrix<double>(B.transpose() * c.K * B);
-    Eigen::VectorXd f(ns + nd);
-    f << S.f, die.rightHandSide();
-    f += B.transpose() * c.f;
-    SparseSolver monolithic;
-    monolithic.factorize(K, Symmetry::General, "monolithic identity test");
-    const Eigen::VectorXd z = monolithic.solve(f);
-    const double ds = (z.head(ns) - sheet.lastSolution()).norm() / sheet.lastSolution().norm();
-    const double dd = (z.tail(nd) - die.trialNodalIncrement()).norm() / die.trialNodalIncrement().norm();
-    EXPECT_LE(ds, 1e-8) << "sheet, increment " << increments;
-    EXPECT_LE(dd, 1e-8) << "die, increment " << increments;
-    worst = std::max({worst, ds, dd});
+    compare(cs.geometry.G, cd.geometry.G, c, run.worst_trial, "trial");
 
     std::vector<LimitCandidate> limits;
     for (const auto* r : {&rs, &rd})
@@ -173,19 +204,63 @@ TEST(CoupledRunIdentity, PartitionedEqualsMonolithicInEveryIncrementOfCoarseScen
     for (const auto& l : contact.limits()) limits.push_back(l);
     std::map<std::string, double> quantities = rs.quantity_increments;
     const StepDecision decision = control.decide(limits, state, quantities);
-    ASSERT_GT(decision.r_min, scene.numerics.min_step_fraction) << decision.controlling;
+    EXPECT_GT(decision.r_min, scene.numerics.min_step_fraction) << decision.controlling;
     contact.commit(decision.r_min);
     const Summary s = sheet.commit(decision.r_min);
     die.commit(decision.r_min);
-    const Eigen::VectorXd forces = contact.pointForces(system.pointCount());
-    sheet.setContactForces(forces.head(ms));
-    die.setContactForces(forces.tail(md));
+    setContactForces(system.pointCount(), cs.geometry.G.rows());
     state["h"] = s.at("h");
     ends = decision.ends;
+    if (!correct || ends) continue;
+
+    // One equilibrium correction (Coupler::iterateEquilibrium with numerics.equilibrium_iterations 1,
+    // kept whatever the residual does).
+    const CorrectionSystem xs = sheet.condenseCorrection(), xd = die.condenseCorrection();
+    CondensedSystem bs = cs, bd = cd;
+    bs.S = *xs.S;
+    bs.symmetric = xs.symmetric;
+    bs.g = xs.g;
+    bs.geometry = xs.geometry;
+    bd.g = xd.g;
+    bd.geometry = xd.geometry;
+    const InterfaceSystem correction({"sheet", "die"}, {bs, bd});
+    contact.prepareCorrection(correction);
+    const ContactContribution cc = contact.contribution(correction);
+    const InterfaceSolution x = correction.solve(cc, "identity test, correction");
+    contact.commitCorrection(x.point_displacements);
+    sheet.applyCorrection(x.dx[0]);
+    die.applyCorrection(x.dx[1]);
+    compare(xs.geometry.G, xd.geometry.G, cc, run.worst_correction, "correction");
+    setContactForces(correction.pointCount(), xs.geometry.G.rows());
+    const double after = std::max(sheet.condenseCorrection().residual_norm,
+                                  die.condenseCorrection().residual_norm);
+    run.residuals.emplace_back(std::max(xs.residual_norm, xd.residual_norm), after);
+    state["h"] = sheet.poleRise();
   }
-  EXPECT_NEAR(state["h"], *scene.end.bulge_height, 1e-9 * *scene.end.bulge_height);
+  run.h = state["h"];
+  return run;
+}
+
+TEST(CoupledRunIdentity, PartitionedEqualsMonolithicInEveryIncrementOfCoarseSceneA) {
+  const IdentityRun run = runCoarseSceneA(400, false);
+  EXPECT_NEAR(run.h, 8.0, 1e-9 * 8);
   std::printf("  %ld increments to h = %g, largest relative difference partitioned vs monolithic %.1e\n",
-              increments, state["h"], worst);
+              run.increments, run.h, run.worst_trial);
+}
+
+// The equilibrium correction is the same exact condensation: with the sheet's tangent assembled
+// again at the committed state and the die's of the increment, its partitioned solve equals the
+// monolithic one (asserted 1e-8, as the trial's). In the first three increments (elastic) one
+// correction removes at least 99 % of the trial's residual (measured: 0.705 -> 0.0019, i.e. 99.7 %).
+TEST(CoupledRunIdentity, EquilibriumCorrectionPartitionedEqualsMonolithic) {
+  const IdentityRun run = runCoarseSceneA(60, true);
+  ASSERT_GE(run.residuals.size(), 3u);
+  for (int k = 0; k < 3; ++k)
+    EXPECT_LT(run.residuals[k].second, 0.01 * run.residuals[k].first) << "increment " << k + 1;
+  std::printf("  %ld increments with a correction: largest relative difference partitioned vs "
+              "monolithic %.1e (trial %.1e); increment 1 residual %.3g -> %.3g\n",
+              run.increments, run.worst_correction, run.worst_trial, run.residuals[0].first,
+              run.residuals[0].second);
 }
 
 }  // namespace

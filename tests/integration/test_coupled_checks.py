@@ -13,9 +13,8 @@ history.csv, one row per committed increment:
 - sheet volume: the metal volume is conserved within 0.5 % (plastic flow is isochoric; the
   elastic part is ~1e-3);
 - equilibrium drift: each participant's out-of-balance force relative to its external force
-  stays below 1 % once h >= 4 mm; from h = 2 it does not yet (1.5 %, a known gap marked as
-  an expected failure below); before h = 2 the external force is under 25 % of its value at
-  h = 8 and the first increments of the flat sheet leave up to ~30 N, 2-12 % of it;
+  stays below 1 % through the whole run, with the scenes' two equilibrium iterations per
+  increment; with none (the paper's scheme, CoarseSceneAPaperScheme) from h = 4 only;
 - the reported heights are landed exactly and the run completes;
 - sensitivity (separate runs of variants of the same scene): halving both r2 limits (sheet and
   die, 0.002 -> 0.001) changes the pole thickness at h = 8 by < 1 %; halving or doubling both
@@ -95,20 +94,11 @@ class CoarseSceneA(CoupledChecks, unittest.TestCase):
     def test_equilibrium_drift_stays_below_one_percent_from_h_4(self):
         self.assertEqual(self.drift_violations(4.0), [])
 
-    # Known gap (coupled-runs issue asks for < 1 % through the whole run): between h = 2 and 3,
-    # while the clamp's plastic hinge forms point by point (r1 steps), the sheet's out-of-balance
-    # force reaches 3.9 % of its external force (a few kN then). It is the linearisation error of
-    # the static-explicit step: with r2 = 0.002 (nodal-integration die) 16 % from h = 2 and 1.4 %
-    # from h = 4, with the scene's 0.001 3.9 % and 0.61 %. It sits in u_r of the two nodes next to
-    # the clamp (the membrane stretch 1/2 (dw/L)^2 of the element there) and is second order in
-    # the step (docs/validation-coupled.md, "What the drift is"). Scaling the correction by the
-    # committed r_min clamped at 0.002 instead of 0.02 over-corrects and is worse (measured with
-    # the background-cell die: 5.8 %, twice the increments); committing all of it whatever r_min
-    # (branch experiment/full-residual-correction) gives 4.1 % here and breaks the full scenes.
-    # When this passes, drop the decorator.
-    @unittest.expectedFailure
-    def test_equilibrium_drift_stays_below_one_percent_from_h_2(self):
-        self.assertEqual(self.drift_violations(2.0), [])
+    # With the scene's two equilibrium iterations per increment: 0.16 % at most over the whole
+    # run (measured; the paper's scheme leaves 70 % in increment 1 and 3.9 % from h = 2, see
+    # CoarseSceneAPaperScheme).
+    def test_equilibrium_drift_stays_below_one_percent_through_the_run(self):
+        self.assertEqual(self.drift_violations(0.0), [])
 
     def test_no_contact_chatter(self):
         self.assertEqual(max(r["contact.chatter"] for r in self.rows), 0)
@@ -121,17 +111,45 @@ class CoarseSceneB(CoupledChecks, unittest.TestCase):
     t0 = 0.978
     bulk = 2000.0
 
-    # Known gap: a sheet point that touches the ring's entry fillet (radius 3) and slides on it
-    # leaves an out-of-balance force of up to 12 % of the external force in the next increment
-    # (decaying over ~25 increments; 60 % before the gap term was scaled like the residuals).
-    # Not the arc's curvature nor an unloading point (both tried); cause open. When this passes,
-    # drop the decorator.
-    @unittest.expectedFailure
-    def test_equilibrium_drift_stays_below_one_percent_from_h_4(self):
-        self.assertEqual(self.drift_violations(4.0), [])
+    # With the scene's two equilibrium iterations: 0.23 % at most over the whole run (measured;
+    # the paper's scheme: 15 %, 12 % from h = 4, after sheet points land on the ring's fillet).
+    def test_equilibrium_drift_stays_below_one_percent_through_the_run(self):
+        self.assertEqual(self.drift_violations(0.0), [])
 
     def test_no_contact_chatter(self):  # one hold at h = 5.94 (a point on the fillet): reported
         self.assertLessEqual(max(r["contact.chatter"] for r in self.rows), 1)
+
+
+class CoarseSceneAPaperScheme(unittest.TestCase):
+    """Coarse scene A with numerics.equilibrium_iterations: 0, the paper's static-explicit
+    scheme (the default for scenes that do not ask for iterations): the out-of-balance force
+    enters the next increment's right-hand side only, divided by the last r_min clamped to
+    [0.02, 1]."""
+
+    @classmethod
+    def setUpClass(cls):
+        folder = tempfile.mkdtemp(prefix="flexdie_paper_scheme_")
+        path = os.path.join(folder, "coarse_scene_a_paper_scheme.textproto")
+        with open(path, "w") as f:
+            f.write(open(SCENE).read().replace("equilibrium_iterations: 2",
+                                               "equilibrium_iterations: 0"))
+        cls.rows = run(path, os.path.join(folder, "out"))
+    drift_violations = CoupledChecks.drift_violations
+
+    def test_reaches_its_target_height_exactly(self):
+        self.assertAlmostEqual(self.rows[-1]["h"], 8.0, delta=1e-9 * 8)
+
+    def test_equilibrium_drift_stays_below_one_percent_from_h_4(self):  # measured 0.61 %
+        self.assertEqual(self.drift_violations(4.0), [])
+
+    # The scheme's limit: between h = 2 and 3, while the clamp's plastic hinge forms point by
+    # point (r1 steps), the sheet's out-of-balance force reaches 3.9 % of its external force
+    # (a few kN then): the membrane stretch 1/2 (dw/L)^2 of the clamp element, second order in
+    # the step, of which R / r_est leaves half after each r1 step of 0.01
+    # (docs/validation-coupled.md, "What the drift is"). The equilibrium iterations remove it.
+    @unittest.expectedFailure
+    def test_equilibrium_drift_stays_below_one_percent_from_h_2(self):
+        self.assertEqual(self.drift_violations(2.0), [])
 
 
 class EquilibriumIteration(unittest.TestCase):
@@ -190,7 +208,7 @@ class Sensitivity(unittest.TestCase):
 
     def with_penalty(self, factor):
         return self.text.replace(
-            "end {", "numerics { normal_penalty_factor: %g tangential_penalty_factor: %g }\nend {"
+            "numerics {", "numerics { normal_penalty_factor: %g tangential_penalty_factor: %g"
             % (factor, factor), 1)
 
     def test_halving_r2_changes_the_pole_thickness_by_less_than_one_percent(self):
