@@ -243,17 +243,12 @@ void Coupler::step(RMinimumControl& control, bool& ends) {
     merged_["seconds." + peer.role] = busy;
   }
   if (iterate) {
-    // Back-off: after k undone iterations in a row, skip the next 2^(k-1) increments (at most
-    // kMaxEquilibriumBackoff); a kept one resets it.
-    failed_iterations_ = iteration.reverted ? failed_iterations_ + 1 : 0;
-    if (failed_iterations_ > 0)
-      iterate_from_ = increment_ + 1 +
-                      std::min<long>(kMaxEquilibriumBackoff, 1L << std::min(failed_iterations_ - 1, 20));
     merged_["residual_norm.committed"] = iteration.residual_before;
     merged_["equilibrium.corrections"] = iteration.accepted;
     merged_["equilibrium.reverted"] = iteration.reverted ? 1.0 : 0.0;
     merged_["equilibrium.diverged"] = iteration.diverged.empty() ? 0.0 : 1.0;
     merged_["seconds.equilibrium"] = iteration.seconds;
+    equilibrium_s_ += iteration.seconds;
   }
   merged_["seconds.increment"] = since(increment_start);
   merged_["seconds.interface_solve"] = solve_s;
@@ -279,13 +274,6 @@ Eigen::VectorXd Coupler::contactForcesOf(const InterfaceSystem& system, std::siz
   return f.segment(2 * system.pointOffset(i), 2 * system.blocks()[i].geometry.points.cols());
 }
 
-// Equilibrium iteration on the committed state: each participant condenses its out-of-balance
-// force (Correction: g_c, the current interface, and a tangent condensed again at the current
-// state if it sends one, else the increment's S holds: modified Newton), the coupler
-// solves  [sum S_i + G^T Kc G] x_c = sum g_c,i + G^T fc  with the increment's S_i and contact
-// states, fc the active points' whole current gap (eq. 13, divisor 1), and the participants apply
-// x_c in full. A correction after which the largest residual norm has not fallen is undone
-// (Settle.revert) and ends the iteration; so does reaching numerics.equilibrium_iterations.
 namespace {
 // The equilibrium iteration stops once the largest residual norm is below this.
 constexpr double kEquilibriumTolerance = 1e-5;
@@ -335,6 +323,16 @@ void Coupler::sendCorrection(const InterfaceSystem& correction) {
   }
 }
 
+// Equilibrium iteration on the committed state: each participant condenses its out-of-balance
+// force (Correction: g_c, the current interface, and a tangent condensed again at the current
+// state if it sends one, else the increment's S holds: modified Newton), the coupler solves
+//   [sum S_i + G^T Kc G] x_c = sum g_c,i + G^T fc
+// with the contact states of the increment, fc the active points' whole current gap (eq. 13,
+// divisor 1), and the participants apply x_c in full; up to numerics.equilibrium_iterations
+// times or until the largest residual norm is below kEquilibriumTolerance. Settle ends it (with
+// the output tags), undoing all of it when it did not end below the committed trial's residual
+// or a participant could not apply a correction; after k undone iterations in a row the next
+// 2^(k-1) increments (at most kMaxEquilibriumBackoff) do not iterate.
 Coupler::EquilibriumIteration Coupler::iterateEquilibrium(const InterfaceSystem& system,
                                                           const std::vector<std::string>& tags) {
   const auto start = std::chrono::steady_clock::now();
@@ -344,9 +342,8 @@ Coupler::EquilibriumIteration Coupler::iterateEquilibrium(const InterfaceSystem&
   for (const auto& peer : peers_) roles.push_back(peer.role);
   out.residual_before = receiveCorrections(blocks, out.diverged);
   double residual = out.residual_before;
-  // The whole iteration is undone unless it ends below the committed trial's residual (a single
-  // correction may raise it where points change state; the next, with their new tangent, then
-  // removes it) or when a participant could not apply a correction.
+  // Undone as a whole, not per correction: a single correction may raise the residual where
+  // points change state, the next, with their new tangent, then removes it.
   std::vector<ContactPoint> contact_before;
   if (contact_) contact_before = contact_->state();
   for (int k = 0; k < scene_.numerics.equilibrium_iterations && residual > kEquilibriumTolerance &&
@@ -368,6 +365,11 @@ Coupler::EquilibriumIteration Coupler::iterateEquilibrium(const InterfaceSystem&
     assign(contactForcesOf(system, i), *settle.mutable_settle()->mutable_contact_forces());
     peers_[i].channel->send(settle, increment_);
   }
+  failed_iterations_ = out.reverted ? failed_iterations_ + 1 : 0;
+  if (failed_iterations_ > 0)
+    iterate_from_ =
+        increment_ + 1 +
+        std::min<long>(kMaxEquilibriumBackoff, 1L << std::min(failed_iterations_ - 1, 20));
   out.seconds = since(start);
   return out;
 }
@@ -486,6 +488,9 @@ void Coupler::writeRecord(bool completed, const std::string& end_reason) const {
   coupler.set_software(std::string("flexdie-coupler ") + kSoftwareVersion);
   coupler.set_wall_time_s(since(start_));
   (*coupler.mutable_phases_s())["interface_solve"] = interface_solve_s_;
+  // The whole equilibrium iteration as the coupler saw it (its solves, and waiting for the
+  // participants, whose own part is their phase "equilibrium").
+  (*coupler.mutable_phases_s())["equilibrium"] = equilibrium_s_;
   for (const auto& peer : peers_) {
     auto& p = *r.add_processes();
     p.set_role(peer.role);

@@ -105,6 +105,7 @@ class Coupler {
   std::map<std::string, double> merged_;
   std::map<std::string, long> controlling_counts_;
   double interface_solve_s_ = 0;
+  double equilibrium_s_ = 0;   // iterateEquilibrium, wall time
   double bytes_moved_ = 0;     // bytes sent + received over all channels so far
   double seconds_waited_ = 0;  // time spent waiting for messages so far [s]
   double last_progress_s_ = -1e9;  // when the last progress line was printed (not a terminal)

@@ -115,10 +115,15 @@ long ParticipantClient::exchange(CoupledParticipant& participant) {
         participant.setContactForces(toVector(commit.commit().contact_forces()));
       std::vector<std::string> tags(commit.commit().output_tags().begin(),
                                     commit.commit().output_tags().end());
+      double t_equilibrium = 0;  // the participant's own work in the iteration
       if (commit.commit().equilibrium_iteration()) {
+        const auto iteration_start = std::chrono::steady_clock::now();
+        const double waited = channel_.secondsWaiting();
         tags = iterateEquilibrium(participant);
         Summary current = participant.currentSummary();
         for (auto& [name, value] : current) summary[name] = value;
+        t_equilibrium = secondsSince(iteration_start) - (channel_.secondsWaiting() - waited);
+        summary["time.equilibrium_s"] = t_equilibrium;
       }
       for (const auto& tag : tags) participant.writeOutput({tag, output_folder_});
       if (assembly_s >= 0) {
@@ -128,7 +133,7 @@ long ParticipantClient::exchange(CoupledParticipant& participant) {
         summary["time.condense_s"] = t_condense;
       }
       summary["time.recover_s"] = t_recover;
-      summary["time.commit_s"] = secondsSince(start);
+      summary["time.commit_s"] = secondsSince(start) - t_equilibrium;
       summary["time.transport_s"] = channel_.secondsWaiting();
       wire::Envelope committed;
       for (const auto& [name, value] : summary) (*committed.mutable_committed()->mutable_summary())[name] = value;

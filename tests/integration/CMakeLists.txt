@@ -1,6 +1,6 @@
 # Integration tests: real multi-process runs, each with its own scene file (tests/integration/
 # scenes/), plus the in-process and monolithic comparisons.
-add_executable(test_integration ExactnessTest.cpp)
+add_executable(test_integration ExactnessTest.cpp EquilibriumIterationTest.cpp)
 target_compile_definitions(test_integration PRIVATE
   FLEXDIE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FLEXDIE_BINARY_DIR="${PROJECT_BINARY_DIR}")
 target_link_libraries(test_integration PRIVATE flexdie_coupler flexdie_fixtures GTest::gtest_main)

@@ -1,0 +1,150 @@
+// The coupler's equilibrium iteration as a protocol (Coupler::iterateEquilibrium), in one
+// process on the stand-in spring chains (cases/spring_chains.textproto with
+// numerics.equilibrium_iterations: 2), with participants whose corrections follow a script:
+// their right-hand side is zero (so the run's path is that of the paper's scheme, whatever the
+// coupler decides) and their residual norm is scripted per increment. Checked: a falling
+// residual is kept, a rising one undone (revertCorrection on every participant, Settle.revert),
+// a correction that cannot be applied (NumericalBreakdown) undone and marked diverged, and the
+// back-off after undone iterations skips 1, 2, 4, ... increments.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <sstream>
+
+#include "base/Error.hpp"
+#include "coupler/InProcessRun.hpp"
+#include "protocol/SceneLoader.hpp"
+#include "tests/fixtures/MonolithicSpringChains.hpp"
+#include "tests/fixtures/SpringChain.hpp"
+
+namespace flexdie {
+namespace {
+
+namespace fs = std::filesystem;
+
+enum class Script { Converges, Grows, Breaks };
+
+// A spring chain whose corrections are scripted: Converges (residual 0.1, then / 100 per
+// correction), Grows (0.1, then x 2) or Breaks (applyCorrection throws) from `from` on.
+class ScriptedChain : public SpringChain {
+ public:
+  ScriptedChain(const SpringChainParameters& p, long from, Script after)
+      : SpringChain(p), from_(from), after_(after) {}
+
+  CondensedSystem condense(const IncrementLoad& load) override {
+    increment_ = load.increment;
+    residual_ = 0.1;
+    return SpringChain::condense(load);
+  }
+  CorrectionSystem condenseCorrection() override {
+    CorrectionSystem c = SpringChain::condenseCorrection();  // g = 0
+    c.residual_norm = residual_;
+    ++condensed_[increment_];
+    return c;
+  }
+  void applyCorrection(const Eigen::VectorXd& dx) override {
+    EXPECT_EQ(dx.norm(), 0.0) << "a zero right-hand side must give a zero correction";
+    ++applied_[increment_];
+    const Script s = increment_ >= from_ ? after_ : Script::Converges;
+    if (s == Script::Breaks) throw NumericalBreakdown("scripted breakdown");
+    residual_ *= s == Script::Grows ? 2.0 : 0.01;
+  }
+  void revertCorrection() override {
+    ++reverted_[increment_];
+    residual_ = 0.1;
+  }
+
+  std::map<long, int> condensed_, applied_, reverted_;
+
+ private:
+  long from_;
+  Script after_;
+  long increment_ = 0;
+  double residual_ = 0.1;
+};
+
+struct ScriptedRun {
+  std::vector<std::unique_ptr<ScriptedChain>> chains;
+  std::vector<std::map<std::string, std::string>> rows;  // history.csv
+};
+
+// Runs the spring chains with two iterations; the first chain follows `after` from increment
+// `from` on, the others always converge.
+ScriptedRun runScripted(long from, Script after, const std::string& folder) {
+  SceneParameters scene =
+      loadScene(std::string(FLEXDIE_SOURCE_DIR) + "/cases/spring_chains.textproto");
+  scene.numerics.equilibrium_iterations = 2;
+  ScriptedRun r;
+  std::vector<std::pair<std::string, CoupledParticipant*>> participants;
+  for (const auto& c : scene.spring_chains) {
+    r.chains.push_back(
+        std::make_unique<ScriptedChain>(c, r.chains.empty() ? from : 1000000, after));
+    participants.emplace_back(c.role, r.chains.back().get());
+  }
+  const fs::path out = fs::temp_directory_path() / folder;
+  fs::create_directories(out);
+  EXPECT_EQ(runInProcess(scene, participants, InProcessTransport::Memory, out), 50);
+  std::ifstream in(out / "history.csv");
+  std::string line, cell;
+  std::getline(in, line);
+  std::vector<std::string> names;
+  for (std::stringstream h(line); std::getline(h, cell, ',');) names.push_back(cell);
+  while (std::getline(in, line)) {
+    std::map<std::string, std::string> row;
+    std::stringstream s(line);
+    for (const auto& name : names) {
+      if (!std::getline(s, cell, ',')) cell.clear();
+      row[name] = cell;
+    }
+    r.rows.push_back(row);
+  }
+  return r;
+}
+
+TEST(EquilibriumIteration, AFallingResidualIsKept) {
+  const ScriptedRun r = runScripted(1000000, Script::Converges, "flexdie_equilibrium_kept");
+  ASSERT_EQ(r.rows.size(), 50u);
+  int iterated = 0;
+  for (const auto& row : r.rows) {
+    if (row.at("residual_norm.committed").empty()) continue;  // a landing increment
+    ++iterated;
+    EXPECT_EQ(row.at("equilibrium.corrections"), "2") << row.at("increment");
+    EXPECT_EQ(row.at("equilibrium.reverted"), "0") << row.at("increment");
+  }
+  EXPECT_GE(iterated, 45);
+  for (const auto& chain : r.chains) EXPECT_TRUE(chain->reverted_.empty());
+}
+
+TEST(EquilibriumIteration, ARisingResidualIsUndoneAndBackedOff) {
+  const ScriptedRun r = runScripted(10, Script::Grows, "flexdie_equilibrium_undone");
+  // Increment 10 fails (1 in a row: skip 1), 12 fails (2: skip 2), 15 (skip 4), 20 (skip 8),
+  // 29 (skip 16), 46 (skip 32): no other increment from 10 on iterates.
+  const std::vector<long> expected = {10, 12, 15, 20, 29, 46};
+  std::vector<long> iterated;
+  for (const auto& row : r.rows) {
+    const long k = std::stol(row.at("increment"));
+    if (k < 10 || row.at("residual_norm.committed").empty()) continue;
+    iterated.push_back(k);
+    EXPECT_EQ(row.at("equilibrium.reverted"), "1") << k;
+    EXPECT_EQ(row.at("equilibrium.diverged"), "0") << k;
+  }
+  EXPECT_EQ(iterated, expected);
+  for (const auto& chain : r.chains)  // every participant returns to its committed state
+    for (long k : expected) EXPECT_EQ(chain->reverted_.count(k), 1u) << k;
+}
+
+TEST(EquilibriumIteration, ACorrectionThatCannotBeAppliedIsUndoneAsDiverged) {
+  const ScriptedRun r = runScripted(10, Script::Breaks, "flexdie_equilibrium_diverged");
+  const auto& row = r.rows.at(9);  // increment 10
+  EXPECT_EQ(row.at("equilibrium.reverted"), "1");
+  EXPECT_EQ(row.at("equilibrium.diverged"), "1");
+  // One correction was tried, none more after the breakdown.
+  EXPECT_EQ(r.chains[0]->applied_.at(10), 1);
+  EXPECT_EQ(r.chains[0]->condensed_.at(10), 2);
+}
+
+}  // namespace
+}  // namespace flexdie
