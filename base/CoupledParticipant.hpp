@@ -127,6 +127,9 @@ class CoupledParticipant {
   // the caller then calls revertCorrection().
   virtual void applyCorrection(const Eigen::VectorXd& /*interface_correction*/) {}
   virtual void revertCorrection() {}
+  // The residual norm of condenseCorrection() without the condensation (after the last
+  // correction of an iteration).
+  virtual double residualNorm() { return condenseCorrection().residual_norm; }
   // The summary of the current state (after the iteration); empty: commit()'s still holds.
   virtual Summary currentSummary() const { return {}; }
 };

@@ -288,8 +288,10 @@ double Coupler::receiveCorrections(std::vector<CondensedSystem>& blocks, std::st
   for (std::size_t i = 0; i < peers_.size(); ++i) {
     const wire::Envelope e = expect(peers_[i], wire::Envelope::kCorrection, "Correction");
     const auto& c = e.correction();
-    blocks[i].g = toVector(c.g());
-    blocks[i].geometry = fromWire(c.geometry());
+    if (c.g_size() > 0 || c.geometry().points_size() > 0) {  // not residual-only
+      blocks[i].g = toVector(c.g());
+      blocks[i].geometry = fromWire(c.geometry());
+    }
     if (c.s().rows() > 0) {
       blocks[i].S = fromWire(c.s());
       blocks[i].symmetric = c.symmetric();
@@ -302,7 +304,7 @@ double Coupler::receiveCorrections(std::vector<CondensedSystem>& blocks, std::st
 
 // The correction's interface solve: the ties, the contact with the active points re-projected
 // and their whole gap, committed in full into the contact; sent to every participant.
-void Coupler::sendCorrection(const InterfaceSystem& correction) {
+void Coupler::sendCorrection(const InterfaceSystem& correction, bool last) {
   ContactContribution c = linearTies(correction, scene_.ties);
   if (contact_) {
     contact_->prepareCorrection(correction);
@@ -319,6 +321,7 @@ void Coupler::sendCorrection(const InterfaceSystem& correction) {
     auto& a = *answer.mutable_correction_increment();
     assign(solution.dx[i], *a.mutable_dx());
     assign(contactForcesOf(correction, i), *a.mutable_contact_forces());
+    a.set_last(last);
     peers_[i].channel->send(answer, increment_);
   }
 }
@@ -349,7 +352,7 @@ Coupler::EquilibriumIteration Coupler::iterateEquilibrium(const InterfaceSystem&
   for (int k = 0; k < scene_.numerics.equilibrium_iterations && residual > kEquilibriumTolerance &&
                   out.diverged.empty();
        ++k) {
-    sendCorrection(InterfaceSystem(roles, blocks));
+    sendCorrection(InterfaceSystem(roles, blocks), k + 1 == scene_.numerics.equilibrium_iterations);
     residual = receiveCorrections(blocks, out.diverged);
     ++out.accepted;
   }

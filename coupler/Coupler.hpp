@@ -80,7 +80,8 @@ class Coupler {
   EquilibriumIteration iterateEquilibrium(const InterfaceSystem& system,
                                           const std::vector<std::string>& output_tags);
   double receiveCorrections(std::vector<CondensedSystem>& blocks, std::string& diverged);
-  void sendCorrection(const InterfaceSystem& correction);
+  // `last`: no correction follows; the participants answer with their residual norm only.
+  void sendCorrection(const InterfaceSystem& correction, bool last);
   // The contact's total forces on a participant's points (empty without contact).
   Eigen::VectorXd contactForcesOf(const InterfaceSystem& system, std::size_t participant) const;
   void progress(const StepDecision& decision, bool final);

@@ -94,7 +94,7 @@ Eigen::VectorXd DieModel::outOfBalance() const {
 }
 
 // |R| / |f_int| of the current state.
-double DieModel::residualNorm() const {
+double DieModel::outOfBalanceNorm() const {
   const double scale = internal_force_.norm();
   return scale > 0 ? outOfBalance().norm() / scale : 0.0;
 }
@@ -221,7 +221,7 @@ Summary DieModel::commit(double r_min) {
 
 CorrectionSystem DieModel::condenseCorrection() {
   CorrectionSystem c;
-  c.residual_norm = residualNorm();
+  c.residual_norm = outOfBalanceNorm();
   f_ = outOfBalance();
   u0_ = solver_.solve(f_);
   d0_ = Gm_ * u0_;
@@ -312,7 +312,7 @@ Summary DieModel::summary() const {
   Summary s;
   s["stroke"] = stroke_;
   s["piston_force"] = pistonForce();
-  s["residual_norm"] = residualNorm();
+  s["residual_norm"] = outOfBalanceNorm();
   s["die_top_force_z"] = -lambda_(Eigen::seq(1, Eigen::last, 2)).sum();
   s["die_strain_increment"] = last_strain_increment_;
   // The smallest det F, and the volume-weighted mean pressure -tr(sigma)/3 to set against the

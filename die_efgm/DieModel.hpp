@@ -44,6 +44,7 @@ class DieModel final : public CoupledParticipant {
   CorrectionSystem condenseCorrection() override;
   void applyCorrection(const Eigen::VectorXd& interface_correction) override;
   void revertCorrection() override;
+  double residualNorm() override { return outOfBalanceNorm(); }
   Summary currentSummary() const override { return summary(); }
   // <folder>/die_<tag>.csv: per node the reference and current position, the physical
   // displacement u^h(X_I), and the stress and equivalent strain of the nearest material point.
@@ -65,7 +66,7 @@ class DieModel final : public CoupledParticipant {
  private:
   void setUpBoundaryRing();
   Eigen::VectorXd outOfBalance() const;
-  double residualNorm() const;
+  double outOfBalanceNorm() const;  // |R| / |f_int| of the current state
   void factorize(const std::string& context);
   CondensedSystem condenseTangent(const std::string& context);
 

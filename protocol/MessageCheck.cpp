@@ -121,9 +121,11 @@ class Checker {
         break;
       case wire::Envelope::kCorrection: {
         const auto& c = envelope_.correction();
-        size(c.g_size(), n, "correction.g");
-        finite(c.g(), "correction.g");
-        geometry(c.geometry(), "correction.geometry", n, m);
+        if (c.g_size() != 0 || c.geometry().points_size() != 0) {  // empty: residual only
+          size(c.g_size(), n, "correction.g");
+          finite(c.g(), "correction.g");
+          geometry(c.geometry(), "correction.geometry", n, m);
+        }
         if (!std::isfinite(c.residual_norm())) fail("correction.residual_norm is not finite");
         if (c.s().rows() != 0 || c.s().cols() != 0) {
           if (c.s().rows() != n || c.s().cols() != n)

@@ -115,15 +115,16 @@ long ParticipantClient::exchange(CoupledParticipant& participant) {
         participant.setContactForces(toVector(commit.commit().contact_forces()));
       std::vector<std::string> tags(commit.commit().output_tags().begin(),
                                     commit.commit().output_tags().end());
-      double t_equilibrium = 0;  // the participant's own work in the iteration
+      double t_iteration = 0;  // wall time of the iteration, waiting for the coupler included
       if (commit.commit().equilibrium_iteration()) {
         const auto iteration_start = std::chrono::steady_clock::now();
         const double waited = channel_.secondsWaiting();
         tags = iterateEquilibrium(participant);
         Summary current = participant.currentSummary();
         for (auto& [name, value] : current) summary[name] = value;
-        t_equilibrium = secondsSince(iteration_start) - (channel_.secondsWaiting() - waited);
-        summary["time.equilibrium_s"] = t_equilibrium;
+        t_iteration = secondsSince(iteration_start);
+        // The participant's own work in it (its waiting is in time.transport_s).
+        summary["time.equilibrium_s"] = t_iteration - (channel_.secondsWaiting() - waited);
       }
       for (const auto& tag : tags) participant.writeOutput({tag, output_folder_});
       if (assembly_s >= 0) {
@@ -133,7 +134,7 @@ long ParticipantClient::exchange(CoupledParticipant& participant) {
         summary["time.condense_s"] = t_condense;
       }
       summary["time.recover_s"] = t_recover;
-      summary["time.commit_s"] = secondsSince(start) - t_equilibrium;
+      summary["time.commit_s"] = secondsSince(start) - t_iteration;
       summary["time.transport_s"] = channel_.secondsWaiting();
       wire::Envelope committed;
       for (const auto& [name, value] : summary) (*committed.mutable_committed()->mutable_summary())[name] = value;
@@ -156,17 +157,22 @@ long ParticipantClient::exchange(CoupledParticipant& participant) {
 // Correction -> (CorrectionIncrement -> Correction)* -> Settle; returns Settle's output tags.
 std::vector<std::string> ParticipantClient::iterateEquilibrium(CoupledParticipant& participant) {
   std::string diverged;
+  bool last = false;  // the coupler asks for the residual only
   for (;;) {
-    const CorrectionSystem system = participant.condenseCorrection();
     wire::Envelope correction;
     auto& c = *correction.mutable_correction();
     c.set_diverged(diverged);
-    assign(system.g, *c.mutable_g());
-    toWire(system.geometry, *c.mutable_geometry());
-    c.set_residual_norm(system.residual_norm);
-    if (system.S) {
-      toWire(*system.S, *c.mutable_s());
-      c.set_symmetric(system.symmetric);
+    if (last) {
+      c.set_residual_norm(participant.residualNorm());
+    } else {
+      const CorrectionSystem system = participant.condenseCorrection();
+      assign(system.g, *c.mutable_g());
+      toWire(system.geometry, *c.mutable_geometry());
+      c.set_residual_norm(system.residual_norm);
+      if (system.S) {
+        toWire(*system.S, *c.mutable_s());
+        c.set_symmetric(system.symmetric);
+      }
     }
     channel_.send(correction, increment_);
 
@@ -174,6 +180,7 @@ std::vector<std::string> ParticipantClient::iterateEquilibrium(CoupledParticipan
     check(e, {wire::Envelope::kCorrectionIncrement, wire::Envelope::kSettle},
           "CorrectionIncrement or Settle");
     if (e.has_correction_increment()) {
+      last = e.correction_increment().last();
       try {
         participant.applyCorrection(toVector(e.correction_increment().dx()));
       } catch (const NumericalBreakdown& breakdown) {

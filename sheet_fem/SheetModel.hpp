@@ -52,6 +52,10 @@ class SheetModel : public CoupledParticipant {
   CorrectionSystem condenseCorrection() override;
   void applyCorrection(const Eigen::VectorXd& interface_correction) override;
   void revertCorrection() override;
+  double residualNorm() override {
+    outOfBalance();
+    return last_residual_norm_;
+  }
   Summary currentSummary() const override { return summary(); }
 
   // ---- state and diagnostics ----
