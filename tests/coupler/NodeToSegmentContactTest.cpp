@@ -221,3 +221,32 @@ TEST(NodeToSegmentContact, ASlaveBeyondARigidToolsEndHasNoPartner) {
   EXPECT_TRUE(contact.points()[0].candidate);
   EXPECT_NEAR(contact.points()[0].gap, -0.5, 1e-14);
 }
+
+// Equilibrium correction (Coupler::iterateEquilibrium) of a pressed point: after a trial push
+// P from the floor's surface the point penetrates by g = -P / (k + beta) and is in balance,
+// k z = -P + lambda. Its correction has no participant residual, only the gap term beta |g|:
+// (k + beta) x = beta P / (k + beta), so the penetration shrinks by k / (k + beta), the force
+// grows by beta (-(x + g)) = beta k P / (k + beta)^2, and the point stays in balance.
+TEST(NodeToSegmentContact, ACorrectionClosesThePenetrationAndKeepsTheBalance) {
+  NodeToSegmentContact contact(floorScene(0.0), 1.0);
+  const double P = 100.0, k = kStiffness, beta = 1e4 * kStiffness;
+  Eigen::Vector2d x(3.0, 0.0);
+  const Step s = increment(contact, onePoint(x, {0.0, -P}));
+  ASSERT_EQ(s.r_min, 1.0);
+  x += s.d;
+  const double gap = -P / (k + beta), lambda = beta * P / (k + beta);
+  EXPECT_NEAR(x.y(), gap, 1e-15);
+  EXPECT_NEAR(contact.points()[0].lambda_n, lambda, 1e-9);
+
+  const InterfaceSystem correction = onePoint(x, {0.0, 0.0});  // the point's own residual: none
+  contact.prepareCorrection(correction);
+  const InterfaceSolution c = correction.solve(contact.contribution(correction), "test");
+  contact.commitCorrection(c.point_displacements);
+  EXPECT_NEAR(c.point_displacements[1], beta * P / ((k + beta) * (k + beta)), 1e-15);
+  const double z = x.y() + c.point_displacements[1];
+  EXPECT_NEAR(z, gap * k / (k + beta), 1e-18);
+  const double lambda1 = contact.points()[0].lambda_n;
+  EXPECT_NEAR(lambda1, lambda + beta * k * P / ((k + beta) * (k + beta)), 1e-9);
+  EXPECT_NEAR(k * z, -P + lambda1, 1e-9);  // still in balance
+  EXPECT_EQ(contact.statistics().active, 1);
+}
