@@ -2,6 +2,7 @@
 add_library(flexdie_base
   Error.cpp
   GaussLegendreRule.cpp
+  ProcessMemory.cpp
   SparseSolver.cpp
   VtkPolyData.cpp
 )

@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "base/Error.hpp"
+#include "base/ProcessMemory.hpp"
 #include "coupler/Coupler.hpp"
 #include "coupler/ProcessLauncher.hpp"
 #include "protocol/ParticipantProcess.hpp"
@@ -93,6 +94,7 @@ int main(int argc, char** argv) {
   std::string report_folder;  // set when the scene asks for plots
   std::signal(SIGINT, Coupler::requestStop);   // Ctrl-C or kill: stop cleanly, keep the output
   std::signal(SIGTERM, Coupler::requestStop);
+  retainFreedMemory();
   try {
     const auto options = parseOptions(argc, argv);
     const SceneParameters scene = loadScene(options.at("scene"));

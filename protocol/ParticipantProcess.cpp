@@ -4,6 +4,7 @@
 #include <map>
 
 #include "base/Error.hpp"
+#include "base/ProcessMemory.hpp"
 #include "protocol/ParticipantClient.hpp"
 #include "protocol/SceneLoader.hpp"
 #include "protocol/ZmqChannel.hpp"
@@ -49,6 +50,7 @@ int runParticipantProcess(int argc, char** argv, const std::string& program,
                           const std::string& default_role, const ParticipantFactory& make) {
   std::string role = default_role;
   std::unique_ptr<ParticipantClient> client;
+  retainFreedMemory();
   try {
     const auto options = parseOptions(argc, argv, program);
     if (options.count("role")) role = options.at("role");

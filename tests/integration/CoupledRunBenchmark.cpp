@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <string>
 
+#include "base/ProcessMemory.hpp"
 #include "coupler/InProcessRun.hpp"
 #include "die_efgm/DieModel.hpp"
 #include "protocol/SceneLoader.hpp"
@@ -30,6 +31,7 @@ std::string scratch(const char* name) {
 }
 
 void inProcess(benchmark::State& state, flexdie::InProcessTransport transport) {
+  flexdie::retainFreedMemory();  // as every process's main does
   const flexdie::SceneParameters scene = flexdie::loadScene(scenePath());
   long increments = 0;
   for (auto _ : state) {
