@@ -11,12 +11,15 @@
 //                       the reported quantities (e.g. "h", "stroke") so the coupler can land on
 //                       reported values (r_out).
 //   3. commit(r_min):   advance the state by r_min times the trial increment; return the summary.
-//   4. equilibrium iteration (numerics.equilibrium_iterations > 0), modified Newton:
-//      condenseCorrection()  the out-of-balance force R of the current state condensed with
-//                            this increment's factorisation, S x_c = g_c (S unchanged);
-//      applyCorrection(x_c)  recover the interior and apply the correction in full, keeping
-//                            the state before it; then condenseCorrection() again, ...;
-//      revertCorrection()    undo the last applyCorrection (the coupler saw the residual grow).
+//   4. equilibrium iteration (numerics.equilibrium_iterations > 0), after commit:
+//      condenseCorrection()  the out-of-balance force R of the current state condensed, S x_c =
+//                            g_c, with this increment's S (modified Newton) or a tangent
+//                            condensed again at the current state (CorrectionSystem::S);
+//      applyCorrection(x_c)  recover the interior and apply the correction in full (the first
+//                            one keeps the committed trial's state); then condenseCorrection()
+//                            again, ...;
+//      revertCorrection()    back to the committed trial's state (the coupler undoes the
+//                            whole iteration).
 // Units: mm, N, MPa; coordinates (r, z), axisymmetric about z.
 #pragma once
 
@@ -80,8 +83,8 @@ struct Recovery {
   std::map<std::string, double> quantity_increments;
 };
 
-// The equilibrium iteration's right-hand side: S x_c = g with the S of this increment's
-// condense().
+// The equilibrium iteration's system S x_c = g: g, and S when the participant condensed a new
+// tangent (else the S of this increment's condense() holds).
 struct CorrectionSystem {
   Eigen::VectorXd g;                 // n [N]
   std::optional<Eigen::MatrixXd> S;  // a tangent condensed again at the current state; empty:

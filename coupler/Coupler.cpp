@@ -198,11 +198,12 @@ void Coupler::step(RMinimumControl& control, bool& ends) {
   ends = decision.ends || (scene_.end.increments && increment_ >= *scene_.end.increments);
   if (ends) decision.output_tags.push_back("final");
 
-  // Not on an increment that lands on a reported value or the end: a correction would move h
-  // (under stroke control) off the value r_out landed on. Nor while backing off after undone
-  // iterations (where they are undone, they mostly are again: the die's crushed corner).
+  // Not on an increment that lands on a reported value or the end (both have output tags): a
+  // correction would move h (under stroke control) off the value r_out landed on. Nor while
+  // backing off after undone iterations (where they are undone, they mostly are again: the
+  // die's crushed corner).
   const bool iterate = scene_.numerics.equilibrium_iterations > 0 && decision.output_tags.empty() &&
-                       !ends && decision.controlling_kind != "r_out" && increment_ >= iterate_from_;
+                       increment_ >= iterate_from_;
   wire::Envelope commit;
   commit.mutable_commit()->set_r_min(decision.r_min);
   commit.mutable_commit()->set_controlling_limit(decision.controlling);

@@ -217,14 +217,28 @@ void NodeToSegmentContact::switchState(ContactPoint& c, ContactState to) {
   ++c.flips;
 }
 
+// eq. (12): the slave's motion relative to its contact point, along n and t.
+void NodeToSegmentContact::relativeMotion(ContactPoint& c, const Eigen::VectorXd& d) const {
+  Eigen::Vector2d rel = d.segment<2>(2 * c.slave);
+  if (c.master_a >= 0)
+    rel -= (1 - c.xi) * d.segment<2>(2 * c.master_a) + c.xi * d.segment<2>(2 * c.master_b);
+  c.dgap_n = c.normal.dot(rel);
+  c.dgap_t = c.tangent.dot(rel);
+}
+
+// eqs. (13)-(16): an active point's force increments for its relative motion, with the gap term.
+void NodeToSegmentContact::forceIncrements(ContactPoint& c) const {
+  c.dlambda_n = -c.beta_n * (c.dgap_n + c.gap / gapScale());
+  c.dlambda_t = c.state == ContactState::Stick ? -c.beta_t * c.dgap_t
+                                               : -c.slip_sign * pair_parameters_[c.pair].friction *
+                                                         (c.lambda_n + c.dlambda_n) -
+                                                     c.lambda_t;
+}
+
 int NodeToSegmentContact::evaluate(const Eigen::VectorXd& d) {
   int switched = 0;
   for (auto& c : points_) {
-    Eigen::Vector2d rel = d.segment<2>(2 * c.slave);
-    if (c.master_a >= 0)
-      rel -= (1 - c.xi) * d.segment<2>(2 * c.master_a) + c.xi * d.segment<2>(2 * c.master_b);
-    c.dgap_n = c.normal.dot(rel);
-    c.dgap_t = c.tangent.dot(rel);
+    relativeMotion(c, d);
     c.dlambda_n = c.dlambda_t = 0;
     if (!active(c)) {
       // Whatever its flips: a grazing point that separates when in contact and would touch at
@@ -239,10 +253,7 @@ int NodeToSegmentContact::evaluate(const Eigen::VectorXd& d) {
       continue;
     }
     const double mu = pair_parameters_[c.pair].friction;
-    c.dlambda_n = -c.beta_n * (c.dgap_n + c.gap / gapScale());
-    c.dlambda_t = c.state == ContactState::Stick
-                      ? -c.beta_t * c.dgap_t
-                      : -c.slip_sign * mu * (c.lambda_n + c.dlambda_n) - c.lambda_t;
+    forceIncrements(c);
     if (c.flips >= 3) {  // chatter: hold the point in contact for this increment
       ++statistics_.chatter;
       continue;
@@ -366,17 +377,8 @@ void NodeToSegmentContact::commitCorrection(const Eigen::VectorXd& d) {
   FLEXDIE_ASSERT(correcting_, "commitCorrection() without prepareCorrection()");
   for (auto& c : points_) {
     if (!active(c)) continue;
-    Eigen::Vector2d rel = d.segment<2>(2 * c.slave);
-    if (c.master_a >= 0)
-      rel -= (1 - c.xi) * d.segment<2>(2 * c.master_a) + c.xi * d.segment<2>(2 * c.master_b);
-    c.dgap_n = c.normal.dot(rel);
-    c.dgap_t = c.tangent.dot(rel);
-    c.dlambda_n = -c.beta_n * (c.dgap_n + c.gap);
-    c.dlambda_t =
-        c.state == ContactState::Stick
-            ? -c.beta_t * c.dgap_t
-            : -c.slip_sign * pair_parameters_[c.pair].friction * (c.lambda_n + c.dlambda_n) -
-                  c.lambda_t;
+    relativeMotion(c, d);
+    forceIncrements(c);  // the whole gap: gapScale() is 1 while correcting
     land(c, 1.0);
   }
   correcting_ = false;

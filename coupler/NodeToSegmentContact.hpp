@@ -122,6 +122,8 @@ class NodeToSegmentContact {
   void switchState(ContactPoint& c, ContactState to);
   ContactState touchState(const ContactPoint& c) const;
   std::string describe(const ContactPoint& c) const;
+  void relativeMotion(ContactPoint& c, const Eigen::VectorXd& d) const;
+  void forceIncrements(ContactPoint& c) const;
   void land(ContactPoint& c, double r);
   void countStates();
 

@@ -93,10 +93,14 @@ Eigen::VectorXd DieModel::outOfBalance() const {
   return body_->penaltyForce({}) + Gm_.transpose() * lambda_ - internal_force_;
 }
 
-// |R| / |f_int| of the current state.
+// |R| / |f_int| of the current state (relativeNorm: of a given R).
 double DieModel::outOfBalanceNorm() const {
+  return relativeNorm(outOfBalance());
+}
+
+double DieModel::relativeNorm(const Eigen::VectorXd& R) const {
   const double scale = internal_force_.norm();
-  return scale > 0 ? outOfBalance().norm() / scale : 0.0;
+  return scale > 0 ? R.norm() / scale : 0.0;
 }
 
 CondensedSystem DieModel::condense(const IncrementLoad& load) {
@@ -221,8 +225,8 @@ Summary DieModel::commit(double r_min) {
 
 CorrectionSystem DieModel::condenseCorrection() {
   CorrectionSystem c;
-  c.residual_norm = outOfBalanceNorm();
   f_ = outOfBalance();
+  c.residual_norm = relativeNorm(f_);
   u0_ = solver_.solve(f_);
   d0_ = Gm_ * u0_;
   c.g = S_ * d0_;

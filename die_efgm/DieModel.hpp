@@ -67,6 +67,7 @@ class DieModel final : public CoupledParticipant {
   void setUpBoundaryRing();
   Eigen::VectorXd outOfBalance() const;
   double outOfBalanceNorm() const;  // |R| / |f_int| of the current state
+  double relativeNorm(const Eigen::VectorXd& R) const;
   void factorize(const std::string& context);
   CondensedSystem condenseTangent(const std::string& context);
 

@@ -145,7 +145,7 @@ void SheetModel::assembleTrial(const IncrementLoad& load, Eigen::SparseMatrix<do
   // own r2/r3 predicted it badly in coupled runs, where the die sets the step: scene A's sheet
   // residual 1-2 % instead of 0.5 %.)
   const double amplification = 1.0 / correctionStepEstimate(expected_step_fraction_);
-  rhs = amplification * (pressure_ * f_hat + interface_force_ - f_int) - K * trial_dq_;
+  rhs = amplification * outOfBalance(f_int, f_hat) - K * trial_dq_;
   if (control_ == FollowerPressureControl::Pressure) rhs += load.pressure_increment * f_hat;
 }
 
@@ -273,6 +273,12 @@ Eigen::VectorXd SheetModel::outOfBalance() {
   Eigen::VectorXd f_int, f_hat = Eigen::VectorXd::Zero(body_.dofCount());
   body_.assembleInternal(nullptr, &f_int);
   if (control_ != FollowerPressureControl::None) body_.assemblePressure(nullptr, &f_hat);
+  return outOfBalance(f_int, f_hat);
+}
+
+// The same from the current state's f_int and f_hat, assembled already.
+Eigen::VectorXd SheetModel::outOfBalance(const Eigen::VectorXd& f_int,
+                                         const Eigen::VectorXd& f_hat) {
   const Eigen::VectorXd f_ext = pressure_ * f_hat + interface_force_;
   double num = 0, den = 0;
   for (int dof : dof_of_unknown_) {
@@ -287,14 +293,14 @@ Eigen::VectorXd SheetModel::outOfBalance() {
 // 0.01 carries them past the yield point with the elastic modulus): it is assembled and condensed
 // again at the current state (Newton for the sheet, modified Newton for the die).
 CorrectionSystem SheetModel::condenseCorrection() {
-  const Eigen::VectorXd R = outOfBalance();
-  CorrectionSystem c;
-  c.residual_norm = last_residual_norm_;
-  c.geometry = interfaceGeometry();
   body_.classifyPoints();
   Eigen::SparseMatrix<double> K;
   Eigen::VectorXd f_hat, f_int;
   assembleTangent(K, f_hat, f_int);
+  const Eigen::VectorXd R = outOfBalance(f_int, f_hat);
+  CorrectionSystem c;
+  c.residual_norm = last_residual_norm_;
+  c.geometry = interfaceGeometry();
   IncrementLoad hold = load_;  // no load; under pole-rise control the pole is held (dh = 0)
   hold.stroke_increment = hold.pressure_increment = hold.control_increment = 0;
   buildReducedSystem(hold, K, f_hat, R);

@@ -88,6 +88,7 @@ class SheetModel : public CoupledParticipant {
                           const Eigen::VectorXd& f_hat, const Eigen::VectorXd& rhs);
   Summary summary() const;
   Eigen::VectorXd outOfBalance();
+  Eigen::VectorXd outOfBalance(const Eigen::VectorXd& f_int, const Eigen::VectorXd& f_hat);
 
   SheetParameters p_;
   SheetBody body_;
