@@ -37,6 +37,8 @@ struct MooneyRivlinMaterial {
   double C10 = 0;            // [MPa]
   double C01 = 0;            // [MPa]
   double bulk_modulus = 0;   // kappa [MPa], (0, inf)
+  // U(J) = kappa/2 (J - 1)^2 (Quadratic) or kappa/4 (J^2 - 1 - 2 ln J) (SimoTaylor).
+  enum class Volumetric { Quadratic, SimoTaylor } volumetric = Volumetric::Quadratic;
 };
 
 // ---- bodies ------------------------------------------------------------------------------
@@ -129,6 +131,9 @@ struct DieParameters {
   // about 1/factor of the strain), [1, 1e12].
   double boundary_penalty_factor = 1e4;
   bool container_wall = true;   // u_r = 0 at r = radius, frictionless
+  // The wall-face nodes less than this depth [mm] below the top corner are interface points
+  // ("die.wall", top down), [0, height]; 0: none.
+  double wall_surface_depth = 0;
   bool piston = true;           // u_z = stroke at z = 0, frictionless
   bool symmetry_axis = true;    // u_r = 0 at r = 0
   double strain_increment_limit = 0.002;   // r2 of the die

@@ -401,13 +401,20 @@ Eigen::VectorXd NodeToSegmentContact::pointForces(Eigen::Index points) const {
 
 std::map<std::string, double> NodeToSegmentContact::summary() const {
   std::map<std::string, double> s;
+  // contact_force_z: the axial force of every pair with the first pair's slave and master
+  // (the die on the sheet: its top face and, where declared, its wall face).
+  const auto role = [](const std::string& surface) { return surface.substr(0, surface.find('.')); };
+  double first_pairs = 0;
   for (std::size_t k = 0; k < pair_parameters_.size(); ++k) {
     double fz = 0;  // axial force the slaves exert on the master (full ring) [N]
     for (const auto& c : points_)
       if (c.pair == k && active(c)) fz -= (c.lambda_n * c.normal + c.lambda_t * c.tangent).y();
     s["contact_force_z." + pair_parameters_[k].slave] = fz;
-    if (k == 0) s["contact_force_z"] = fz;  // the scene's first pair (the die on the sheet)
+    if (role(pair_parameters_[k].slave) == role(pair_parameters_[0].slave) &&
+        pair_parameters_[k].master == pair_parameters_[0].master)
+      first_pairs += fz;
   }
+  if (!pair_parameters_.empty()) s["contact_force_z"] = first_pairs;
   s["contact.active"] = statistics_.active;
   s["contact.slipping"] = statistics_.slipping;
   s["contact.max_penetration"] = statistics_.max_penetration;

@@ -57,14 +57,29 @@ DieModel::DieModel(const SceneParameters& scene)
   if (parameters_.symmetry_axis) axis_ = body_->addPenalty(DomainSide::Inner, 0, factor);
   if (parameters_.container_wall) wall_ = body_->addPenalty(DomainSide::Outer, 0, factor);
   if (parameters_.piston) piston_ = body_->addPenalty(DomainSide::Bottom, 1, factor);
-  const std::vector<int> top = body_->cloud().sideNodes(DomainSide::Top);
-  top_reference_.resize(2, Eigen::Index(top.size()));
-  for (size_t p = 0; p < top.size(); ++p) {
-    top_reference_.col(Eigen::Index(p)) = body_->cloud().position(top[p]);
-    top_shapes_.push_back(body_->shapeFunctions().evaluate(
-        top_reference_.col(Eigen::Index(p)), false, "die top-face point " + std::to_string(p)));
+  // Interface points: the top-face nodes, then the wall-face nodes less than wall_surface_depth
+  // below the top corner, from the top down.
+  std::vector<int> interface_nodes = body_->cloud().sideNodes(DomainSide::Top);
+  top_points_ = Eigen::Index(interface_nodes.size());
+  if (parameters_.wall_surface_depth > 0) {
+    std::vector<int> wall = body_->cloud().sideNodes(DomainSide::Outer);
+    std::sort(wall.begin(), wall.end(), [&](int a, int b) {
+      return body_->cloud().position(a)(1) > body_->cloud().position(b)(1);
+    });
+    for (int n : wall) {
+      const double depth = parameters_.height - body_->cloud().position(n)(1);
+      if (depth > 1e-12 * parameters_.height && depth < parameters_.wall_surface_depth)
+        interface_nodes.push_back(n);
+    }
   }
-  Gm_ = body_->displacementMap(top_shapes_);
+  interface_reference_.resize(2, Eigen::Index(interface_nodes.size()));
+  for (size_t p = 0; p < interface_nodes.size(); ++p) {
+    interface_reference_.col(Eigen::Index(p)) = body_->cloud().position(interface_nodes[p]);
+    interface_shapes_.push_back(
+        body_->shapeFunctions().evaluate(interface_reference_.col(Eigen::Index(p)), false,
+                                         "die interface point " + std::to_string(p)));
+  }
+  Gm_ = body_->displacementMap(interface_shapes_);
   lambda_ = Eigen::VectorXd::Zero(Gm_.rows());
   internal_force_ = body_->internalForce();
   setUpBoundaryRing();
@@ -74,18 +89,25 @@ DieModel::~DieModel() = default;
 
 InterfaceGeometry DieModel::interfaceGeometry() const {
   InterfaceGeometry g;
-  const Eigen::Index m = top_reference_.cols();
+  const Eigen::Index m = interface_reference_.cols();
   const Eigen::VectorXd d = Gm_ * body_->nodalParameters();
-  g.points = top_reference_ + d.reshaped(2, m);
+  g.points = interface_reference_ + d.reshaped(2, m);
   g.G.resize(2 * m, 2 * m);
   g.G.setIdentity();
   Surface top{"top", {}, +1};
+  Surface wall{"wall", {}, +1};  // from the top down: the outward normal is +r
   for (Eigen::Index p = 0; p < m; ++p) {
-    top.points.push_back(int(p));
-    g.dof_names.push_back("top point " + std::to_string(p) + " u_r");
-    g.dof_names.push_back("top point " + std::to_string(p) + " u_z");
+    const bool on_top = p < top_points_;
+    (on_top ? top : wall).points.push_back(int(p));
+    const std::string name =
+        (on_top ? "top point " : "wall point ") + std::to_string(on_top ? p : p - top_points_);
+    g.dof_names.push_back(name + " u_r");
+    g.dof_names.push_back(name + " u_z");
   }
   g.surfaces.push_back(top);
+  // Declared whenever asked for, even without a node that shallow (a coarse cloud), so that the
+  // scene's contact pair stays valid.
+  if (parameters_.wall_surface_depth > 0) g.surfaces.push_back(wall);
   return g;
 }
 
@@ -270,7 +292,7 @@ void DieModel::setContactForces(const Eigen::VectorXd& point_forces) {
   if (point_forces.size() != lambda_.size())
     throw UserError("die: " + std::to_string(point_forces.size()) +
                     " contact force components for " + std::to_string(lambda_.size() / 2) +
-                    " top-face points");
+                    " interface points");
   if (!point_forces.allFinite())
     throw NumericalBreakdown("die: non-finite (NaN) contact forces after increment " +
                              std::to_string(increment_));
@@ -317,7 +339,7 @@ Summary DieModel::summary() const {
   s["stroke"] = stroke_;
   s["piston_force"] = pistonForce();
   s["residual_norm"] = outOfBalanceNorm();
-  s["die_top_force_z"] = -lambda_(Eigen::seq(1, Eigen::last, 2)).sum();
+  s["die_top_force_z"] = -lambda_(Eigen::seq(1, Eigen::last, 2)).sum();  // all interface points
   s["die_strain_increment"] = last_strain_increment_;
   // The smallest det F, and the volume-weighted mean pressure -tr(sigma)/3 to set against the
   // volume change of the deformed boundary (the bulk law: dV/V0 ~ -p / K).

@@ -4,7 +4,8 @@
 // wall u_r = 0 at r = radius (frictionless), piston u_z = stroke at z = 0 (frictionless).
 //
 // Interface: the top-face boundary points (the top nodes' reference positions, r = 0 .. radius,
-// z = height) at their physical positions; the interface DOFs are the physical displacement
+// z = height) at their physical positions, and the wall-face nodes less than wall_surface_depth
+// below the top corner too (surface "wall"); the interface DOFs are the physical displacement
 // increments d = Gm du of those points (Gm the MLS map from nodal parameters), so the G sent to
 // the coupler is the identity. With one CHOLMOD factorisation of K per increment:
 //   Y = K^{-1} Gm^T,  u0 = K^{-1} f,  C = Gm Y,  S = C^{-1},  d0 = Gm u0,  g = S d0,
@@ -75,8 +76,11 @@ class DieModel final : public CoupledParticipant {
   bool write_vtk_ = false;  // scene output { vtk: true }
   std::unique_ptr<AxisymmetricEfgBody> body_;
   int axis_ = -1, wall_ = -1, piston_ = -1;  // penalty ids
-  std::vector<ShapeValues> top_shapes_;
-  Eigen::Matrix2Xd top_reference_;
+  // Interface points: the top-face nodes (the first top_points_), then the wall-face nodes less
+  // than wall_surface_depth below the top corner, from the top down.
+  std::vector<ShapeValues> interface_shapes_;
+  Eigen::Matrix2Xd interface_reference_;
+  Eigen::Index top_points_ = 0;
   // The boundary points counterclockwise in (r, z), for the enclosed volume.
   std::vector<Eigen::Vector2d> boundary_reference_;
   std::vector<ShapeValues> boundary_shapes_;

@@ -9,7 +9,10 @@
 namespace flexdie {
 
 MooneyRivlin::MooneyRivlin(const MooneyRivlinMaterial& material)
-    : c10_(material.C10), c01_(material.C01), kappa_(material.bulk_modulus) {
+    : c10_(material.C10),
+      c01_(material.C01),
+      kappa_(material.bulk_modulus),
+      volumetric_(material.volumetric) {
   if (!(kappa_ > 0) || !(c10_ + c01_ > 0) || c10_ < 0 || c01_ < 0)
     throw UserError(
         "die Mooney-Rivlin material needs C10, C01 >= 0, C10 + C01 > 0 and a bulk "
@@ -29,7 +32,12 @@ Eigen::Matrix3d MooneyRivlin::kirchhoffStress(const Eigen::Matrix3d& F) const {
   const Eigen::Matrix3d bbar = std::pow(J, -2.0 / 3.0) * F * F.transpose();
   const double I1bar = bbar.trace();
   const Eigen::Matrix3d t = 2.0 * ((c10_ + c01_ * I1bar) * bbar - c01_ * bbar * bbar);
-  return t - t.trace() / 3.0 * I + kappa_ * J * (J - 1.0) * I;
+  return t - t.trace() / 3.0 * I + volumetricKirchhoff(J) * I;
+}
+
+double MooneyRivlin::volumetricKirchhoff(double J) const {
+  return volumetric_ == MooneyRivlinMaterial::Volumetric::SimoTaylor ? 0.5 * kappa_ * (J * J - 1.0)
+                                                                     : kappa_ * J * (J - 1.0);
 }
 
 Eigen::Matrix3d MooneyRivlin::cauchyStress(const Eigen::Matrix3d& F) const {

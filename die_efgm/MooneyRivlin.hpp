@@ -1,6 +1,13 @@
 // Two-term compressible Mooney-Rivlin solid (SCENES.md, scene B):
-//   W = C10 (I1bar - 3) + C01 (I2bar - 3) + kappa/2 (J - 1)^2,   bbar = J^{-2/3} F F^T,
-// Kirchhoff stress  tau = dev( 2 [(C10 + C01 I1bar) bbar - C01 bbar^2] ) + kappa J (J - 1) I,
+//   W = C10 (I1bar - 3) + C01 (I2bar - 3) + U(J),   bbar = J^{-2/3} F F^T,
+// Kirchhoff stress  tau = dev( 2 [(C10 + C01 I1bar) bbar - C01 bbar^2] ) + J U'(J) I, with
+//   Quadratic:   U = kappa/2 (J - 1)^2,            J U' = kappa J (J - 1),
+//   SimoTaylor:  U = kappa/4 (J^2 - 1 - 2 ln J),   J U' = kappa/2 (J^2 - 1)
+// (Simo & Taylor 1991; both kappa at small strain). The quadratic form's Kirchhoff pressure
+// -kappa J (J - 1) peaks at J = 1/2 and its volumetric tangent kappa (2J - 1) vanishes there: a
+// die point crushed towards J = 1/2 (scene A's corner under the clamp: J = 0.56 at the stop)
+// loses its volumetric stiffness. The Simo-Taylor form is convex in J, its tangent kappa J^2
+// stays positive, and U -> infinity as J -> 0.
 // Cauchy stress sigma = tau / J. The stress follows from the accumulated deformation gradient F
 // (3x3 in (r, z, theta) order; F_tt = r / R in axisymmetry).
 // The spatial tangent (the Truesdell-rate modulus c/J used in the updated Lagrangian stiffness)
@@ -27,9 +34,12 @@ class MooneyRivlin {
   double shearModulus() const { return 2.0 * (c10_ + c01_); }
   double youngsModulus() const;
   double bulkModulus() const { return kappa_; }
+  // J U'(J): the volumetric Kirchhoff stress is this times I.
+  double volumetricKirchhoff(double J) const;
 
  private:
   double c10_ = 0, c01_ = 0, kappa_ = 0;
+  MooneyRivlinMaterial::Volumetric volumetric_ = MooneyRivlinMaterial::Volumetric::Quadratic;
 };
 
 }  // namespace flexdie

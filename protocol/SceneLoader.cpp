@@ -207,6 +207,10 @@ DieParameters readDie(const SceneReader& in, const Node& node) {
     mr.C10 = in.number(m, "c10", {0, kInf});
     mr.C01 = in.number(m, "c01", {0, kInf});
     mr.bulk_modulus = in.number(m, "bulk_modulus", kPositive);
+    mr.volumetric = in.enumeration(m, "volumetric", scene::MooneyRivlinMaterial::QUADRATIC) ==
+                            scene::MooneyRivlinMaterial::SIMO_TAYLOR
+                        ? MooneyRivlinMaterial::Volumetric::SimoTaylor
+                        : MooneyRivlinMaterial::Volumetric::Quadratic;
     if (!(mr.C10 + mr.C01 > 0)) in.fail(m.location, node.path + ".mooney_rivlin: c10 + c01 must be > 0");
     d.mooney_rivlin = mr;
   } else {
@@ -236,6 +240,7 @@ DieParameters readDie(const SceneReader& in, const Node& node) {
   }
   d.boundary_penalty_factor = in.number(node, "boundary_penalty_factor", {1, 1e12}, d.boundary_penalty_factor);
   d.container_wall = in.flag(node, "container_wall", d.container_wall);
+  d.wall_surface_depth = in.number(node, "wall_surface_depth", {0, d.height}, d.wall_surface_depth);
   d.piston = in.flag(node, "piston", d.piston);
   d.strain_increment_limit = in.number(node, "strain_increment_limit", {1e-6, 0.1}, d.strain_increment_limit);
   d.strain_increment_cell_mean = in.flag(node, "strain_increment_cell_mean", d.strain_increment_cell_mean);

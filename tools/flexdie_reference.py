@@ -9,7 +9,10 @@ history.csv and profile_h<H>.csv as flexdie writes.
 Model (all axisymmetric, x = r, y = z, CAX8R: 8-node quadratic, reduced integration):
   die    the cylinder r in [0, R], z in [0, H]; neo-Hookean / Mooney-Rivlin with the scene's
          constants (D1 = 2/K); a hypoelastic die becomes neo-Hookean of the same small-strain
-         moduli (C10 = E/(4(1+nu)), K = E/(3(1-2nu)));
+         moduli (C10 = E/(4(1+nu)), K = E/(3(1-2nu))). CalculiX's volumetric energy is
+         (J - 1)^2 / D1: a scene's volumetric: SIMO_TAYLOR differs from it only at second order
+         in the volumetric strain (about 1 % at the reference's strokes, so ~1e-4 of the
+         pressure); the die's wall face within wall_surface_depth is a contact surface too;
   sheet  a solid of --through elements through t0 (default 4), elastic + von Mises with the
          Swift curve tabulated (*PLASTIC), finite-strain plasticity (NLGEOM);
   tools  every rigid tool of the scene as a skin of fixed elements behind its surface;
@@ -98,6 +101,14 @@ class Mesh:
         self.surfaces[name] = faces
 
 
+    def outer_surface(self, name, block, nu, nv, rows, flip):
+        """Element faces along u = 1 of a block in its top `rows` element rows (CAX face S2 =
+        nodes 2-3; S3 in a flipped block)."""
+        first = self.elsets[block][0]
+        self.surfaces[name] = [(first + (nu - 1) * nv + b, "S3" if flip else "S2")
+                               for b in range(nv - rows, nv)]
+
+
 def tool_polyline(tool, samples_per_mm=2.0):
     pts = []
     for piece in tool.piece:
@@ -170,6 +181,9 @@ def write_deck(scene, args, path):
     nr, nz = args.die_elements or (2 * (die.nodes_radial - 1), 2 * (die.nodes_axial - 1))
     die_grid, die_flip = m.block("DIE", nr, nz, lambda u, v: (R * u, H * v))
     m.edge_surface("SDIETOP", "DIE", nr, nz, "high", die_flip)
+    if die.wall_surface_depth > 0:  # the wall face's elements within that depth of the top
+        rows = max(1, min(nz, int(math.ceil(die.wall_surface_depth / (H / nz) - 1e-9))))
+        m.outer_surface("SDIEWALL", "DIE", nr, nz, rows, die_flip)
     Rb, t0, zm = sheet.blank_radius, sheet.thickness, sheet.mid_surface_z
     ns = args.sheet_elements or 3 * sheet.elements
     nt = args.through
@@ -248,6 +262,10 @@ def write_deck(scene, args, path):
             slave_role, _, slave_surf = pair.slave.partition(".")
             if pair.master == "sheet.bottom" and pair.slave == "die.top":
                 pairs.append(("SDIETOP", "SSHEETBOT", pair.friction, 1e3 * g_die))
+            elif pair.master == "sheet.bottom" and pair.slave == "die.wall":
+                if "SDIEWALL" not in m.surfaces:
+                    fail("contact pair die.wall needs die.wall_surface_depth > 0")
+                pairs.append(("SDIEWALL", "SSHEETBOT", pair.friction, 1e3 * g_die))
             elif slave_role == "sheet" and slave_surf == "top":
                 tool = next((t for t in tools if t[0] == pair.master), None)
                 if tool is None:

@@ -43,9 +43,12 @@ void advance(DieModel& die, int increments, double stroke_increment, bool print 
 }
 
 TEST(DieModel, CondensationThenRecoveryReproducesTheFullSolve) {
-  for (double perturbation : {0.0, 0.3}) {
+  // The top face alone, and with the wall-face points less than 10 mm below the top corner.
+  for (const auto [perturbation, wall_depth] :
+       {std::pair{0.0, 0.0}, std::pair{0.3, 0.0}, std::pair{0.0, 10.0}, std::pair{0.3, 10.0}}) {
     SceneParameters scene = sceneA(12, 10);
     scene.die->perturbation.fraction = perturbation;
+    scene.die->wall_surface_depth = wall_depth;
     DieModel die(scene);
     advance(die, 5, 0.2);  // a stressed, deformed state
     IncrementLoad load;
@@ -80,9 +83,9 @@ TEST(DieModel, CondensationThenRecoveryReproducesTheFullSolve) {
     const double error = (du - reference).norm() / reference.norm();
     const double interface_error = (Gm * du - d).norm() / d.norm();
     std::printf(
-        "[ measured ] condensation vs full solve, perturbation %.1f: relative error "
-        "%.2e, |Gm du - d| / |d| = %.2e\n",
-        perturbation, error, interface_error);
+        "[ measured ] condensation vs full solve, perturbation %.1f, wall depth %.0f: relative "
+        "error %.2e, |Gm du - d| / |d| = %.2e\n",
+        perturbation, wall_depth, error, interface_error);
     EXPECT_LT(error, 1e-10);
     EXPECT_LT(interface_error, 1e-10);
     EXPECT_TRUE(system.geometry.G.isApprox(Eigen::MatrixXd::Identity(n, n).sparseView()));
@@ -121,6 +124,30 @@ TEST(DieModel, SceneAInterfaceSummaryAndOutput) {
   int lines = 0;
   for (std::string line; std::getline(in, line);) ++lines;
   EXPECT_EQ(lines, 1 + 24 * 19);
+}
+
+// wall_surface_depth: the wall-face nodes less than that depth below the top corner follow the
+// top-face points, from the top down, as the surface "wall" (outward +r); the corner stays on the
+// top face only. Scene A's cloud: spacing 40/18 = 2.22 mm, so a depth of 10 mm takes the nodes
+// at z = 37.8, 35.6, 33.3 and 31.1 (depths 2.2 to 8.9).
+TEST(DieModel, WallSurfaceFollowsTheTopFace) {
+  SceneParameters scene = sceneA();
+  scene.die->wall_surface_depth = 10.0;
+  DieModel die(scene);
+  const InterfaceGeometry g = die.interfaceGeometry();
+  ASSERT_EQ(g.points.cols(), 24 + 4);
+  ASSERT_EQ(g.surfaces.size(), 2u);
+  EXPECT_EQ(g.surfaces[0].name, "top");
+  EXPECT_EQ(g.surfaces[0].points.size(), 24u);
+  EXPECT_EQ(g.surfaces[1].name, "wall");
+  EXPECT_EQ(g.surfaces[1].outward_side, +1);
+  ASSERT_EQ(g.surfaces[1].points, (std::vector<int>{24, 25, 26, 27}));
+  for (int k = 0; k < 4; ++k) {
+    EXPECT_NEAR(g.points(0, 24 + k), 50.0, 1e-12);
+    EXPECT_NEAR(g.points(1, 24 + k), 40.0 - (k + 1) * 40.0 / 18, 1e-12);
+  }
+  EXPECT_EQ(g.dof_names.at(2 * 24), "wall point 0 u_r");
+  EXPECT_EQ(g.G.rows(), 2 * 28);
 }
 
 // Scene B (26 x 21 nodes, Mooney-Rivlin, R = 45) and the die-side hard variants of scene A

@@ -77,11 +77,27 @@ double mooneyRivlinEnergy(const MooneyRivlinMaterial& m, const Eigen::Vector3d& 
   const Eigen::Vector3d l2 = l.cwiseProduct(l);
   const double I1 = std::pow(J, -2.0 / 3.0) * l2.sum();
   const double I2 = std::pow(J, -4.0 / 3.0) * (l2(0) * l2(1) + l2(1) * l2(2) + l2(2) * l2(0));
-  return m.C10 * (I1 - 3) + m.C01 * (I2 - 3) + 0.5 * m.bulk_modulus * (J - 1) * (J - 1);
+  const double U = m.volumetric == MooneyRivlinMaterial::Volumetric::SimoTaylor
+                       ? 0.25 * m.bulk_modulus * (J * J - 1 - 2 * std::log(J))
+                       : 0.5 * m.bulk_modulus * (J - 1) * (J - 1);
+  return m.C10 * (I1 - 3) + m.C01 * (I2 - 3) + U;
 }
 
-TEST(MooneyRivlin, PrincipalStressesFollowFromTheStrainEnergy) {
-  const MooneyRivlinMaterial m{4.0, 1.0, 2000.0};
+class MooneyRivlinVolumetric : public ::testing::TestWithParam<MooneyRivlinMaterial::Volumetric> {};
+INSTANTIATE_TEST_SUITE_P(BothForms, MooneyRivlinVolumetric,
+                         ::testing::Values(MooneyRivlinMaterial::Volumetric::Quadratic,
+                                           MooneyRivlinMaterial::Volumetric::SimoTaylor),
+                         [](const auto& info) {
+                           return info.param == MooneyRivlinMaterial::Volumetric::SimoTaylor
+                                      ? "SimoTaylor"
+                                      : "Quadratic";
+                         });
+
+// sigma_i = lambda_i / J dW/dlambda_i, dW by central differences of the energy written out
+// (h = 1e-6: the difference error ~ h^2 W''' is far below the 1e-7 kappa tolerance).
+TEST_P(MooneyRivlinVolumetric, PrincipalStressesFollowFromTheStrainEnergy) {
+  MooneyRivlinMaterial m{4.0, 1.0, 2000.0};
+  m.volumetric = GetParam();
   const MooneyRivlin law(m);
   for (const Eigen::Vector3d& l : {Eigen::Vector3d(1.2, 0.6, 1.3), Eigen::Vector3d(0.9, 0.6, 1.05),
                                    Eigen::Vector3d(1.0, 1.0, 1.0)}) {
@@ -108,8 +124,37 @@ TEST(MooneyRivlin, StressFreeAtIdentityAndObjective) {
   EXPECT_NEAR(law.shearModulus(), 10.0, 1e-14);
 }
 
-TEST(MooneyRivlin, TangentIsTheTruesdellRateModulus) {
-  const MooneyRivlin law(MooneyRivlinMaterial{4.0, 1.0, 2000.0});
+// Hydrostatic compression F = J^(1/3) I, closed forms (the deviatoric part vanishes):
+//   Quadratic:  Kirchhoff pressure -kappa J (J - 1), its slope d(tau)/dJ = kappa (2J - 1) is zero
+//               at J = 1/2 (a crushed point loses its volumetric stiffness);
+//   SimoTaylor: Cauchy sigma = kappa/2 (J - 1/J), d(tau)/dJ = kappa J > 0 for every J.
+// Stresses to 1e-12 relative (closed forms, rounding only); slopes by central differences,
+// h = 1e-6, to 1e-6 kappa (the difference error is ~ h^2, the rounding ~ 1e-16 kappa / h).
+TEST(MooneyRivlin, HydrostaticCompressionClosedForms) {
+  const double kappa = 166.6666667;
+  MooneyRivlinMaterial quadratic{1.677852349, 0.0, kappa};
+  MooneyRivlinMaterial simo = quadratic;
+  simo.volumetric = MooneyRivlinMaterial::Volumetric::SimoTaylor;
+  const MooneyRivlin q(quadratic), st(simo);
+  for (const double J : {0.3, 0.5, 0.56, 0.8, 1.0, 1.2}) {
+    const Eigen::Matrix3d F = std::cbrt(J) * Eigen::Matrix3d::Identity();
+    EXPECT_NEAR(q.kirchhoffStress(F)(0, 0), kappa * J * (J - 1), 1e-12 * kappa) << J;
+    EXPECT_NEAR(st.cauchyStress(F)(1, 1), 0.5 * kappa * (J - 1 / J), 1e-12 * kappa / J) << J;
+  }
+  const double h = 1e-6;
+  auto slope = [h](const MooneyRivlin& law, double J) {
+    return (law.volumetricKirchhoff(J + h) - law.volumetricKirchhoff(J - h)) / (2 * h);
+  };
+  EXPECT_NEAR(slope(q, 0.5), 0.0, 1e-6 * kappa);
+  EXPECT_NEAR(slope(q, 0.56), 0.12 * kappa, 1e-6 * kappa);
+  for (const double J : {0.2, 0.5, 0.56, 1.0}) EXPECT_NEAR(slope(st, J), kappa * J, 1e-6 * kappa);
+  EXPECT_NEAR(slope(q, 1.0), kappa, 1e-6 * kappa);  // the same small-strain bulk modulus
+}
+
+TEST_P(MooneyRivlinVolumetric, TangentIsTheTruesdellRateModulus) {
+  MooneyRivlinMaterial m{4.0, 1.0, 2000.0};
+  m.volumetric = GetParam();
+  const MooneyRivlin law(m);
   Eigen::Matrix3d F;
   F << 0.8, 0.3, 0, -0.1, 1.1, 0, 0, 0, 1.05;
   const Eigen::Matrix4d C = law.tangent(F);

@@ -127,14 +127,21 @@ class H6QuarterResolution(HardCase, unittest.TestCase):
 
 
 class H6QuarterResolutionBackgroundCells(HardCase, unittest.TestCase):
-    """The same case with the background-cell die: it stops at h = 29.22 (increment 2159) with
-    r_min below min_step_fraction, the die crushed in its corner cell (smallest det F 0.13).
-    The diagnostic must say so and name the increment of the last history row + 1."""
+    """The same case with the background-cell die and the die model before the corner fixes
+    (volumetric energy kappa/2 (J - 1)^2, no wall-face contact points): it stops at h = 29.22
+    (increment 2159) with r_min below min_step_fraction, the die crushed in its corner cell
+    (smallest det F 0.13). With the scene's own die it reaches h = 30. The diagnostic must say
+    so and name the increment of the last history row + 1."""
     name = "h6_quarter_resolution"
 
     def prepare(self, scene):
         scene.name = "h6_quarter_resolution_background_cells"
         scene.die.meshfree.integration = scene.die.meshfree.BACKGROUND_CELLS
+        scene.die.mooney_rivlin.volumetric = scene.die.mooney_rivlin.QUADRATIC
+        scene.die.ClearField("wall_surface_depth")
+        kept = [c for c in scene.contact if c.slave != "die.wall"]
+        del scene.contact[:]
+        scene.contact.extend(kept)
         return scene
 
     def test_outcome(self):

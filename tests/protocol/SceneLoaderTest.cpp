@@ -53,6 +53,10 @@ TEST(SceneLoader, SceneAHoldsTheNumbersOfScenesMd) {
   EXPECT_NEAR(a.die->mooney_rivlin->C10, 10.0 / (4 * 1.49), 1e-9);
   EXPECT_EQ(a.die->mooney_rivlin->C01, 0.0);
   EXPECT_NEAR(a.die->mooney_rivlin->bulk_modulus, 10.0 / (3 * 0.02), 1e-6);
+  EXPECT_EQ(a.die->mooney_rivlin->volumetric, MooneyRivlinMaterial::Volumetric::SimoTaylor);
+  EXPECT_DOUBLE_EQ(a.die->wall_surface_depth, 10.0);
+  ASSERT_EQ(a.contacts.size(), 2u);
+  EXPECT_EQ(a.contacts[1].slave, "die.wall");
   EXPECT_TRUE(a.sheet->bottom_face_contact);   // named by the contact pair
   EXPECT_FALSE(a.sheet->top_face_contact);     // nothing touches the top face in scene A
   EXPECT_EQ(a.reported_heights, (std::vector<double>{19.5, 30.0}));
