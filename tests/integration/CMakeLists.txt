@@ -18,12 +18,14 @@ add_dependencies(test_coupled_identity flexdie-coupler flexdie-sheet flexdie-die
 gtest_discover_tests(test_coupled_identity PROPERTIES TIMEOUT 120)
 
 # Failure behaviour and the launcher, driven from Python (Debian's /usr/bin/python3).
-foreach(name failures launcher hydraulic_bulge coupled_checks hard_cases)
+foreach(name failures launcher hydraulic_bulge coupled_checks hard_cases full_scene_a)
   add_test(NAME integration.${name}
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_${name}.py -v)
   set_tests_properties(integration.${name} PROPERTIES TIMEOUT 300
     ENVIRONMENT "FLEXDIE_BIN=${PROJECT_BINARY_DIR}/bin;FLEXDIE_SOURCE=${PROJECT_SOURCE_DIR};FLEXDIE_BUILD=${PROJECT_BINARY_DIR};PYTHONPATH=${PROJECT_BINARY_DIR}/python")
 endforeach()
+# The full scene A to h = 30 takes about 1 min here; its guard against a hang is longer.
+set_tests_properties(integration.full_scene_a PROPERTIES TIMEOUT 600)
 
 # Benchmark (not in CTest): in-process against three processes on a coupled scene.
 if(TARGET benchmark::benchmark)
