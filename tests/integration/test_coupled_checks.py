@@ -20,12 +20,13 @@ history.csv, one row per committed increment:
   die, 0.002 -> 0.001) changes the pole thickness at h = 8 by < 1 %; halving or doubling both
   penalty factors (300 -> 150, 600) changes it by < 0.5 %.
 """
-import csv
 import os
 import re
 import subprocess
 import tempfile
 import unittest
+
+from coupled_history import read_history
 
 BIN = os.environ["FLEXDIE_BIN"]
 SCENES = os.path.join(os.environ["FLEXDIE_SOURCE"], "tests", "integration", "scenes")
@@ -35,9 +36,7 @@ SCENE = os.path.join(SCENES, "coarse_scene_a.textproto")
 def run(scene, out):
     subprocess.run([os.path.join(BIN, "flexdie-coupler"), "--scene", scene, "--launch",
                     "--output", out], check=True, timeout=300)
-    with open(os.path.join(out, "history.csv")) as f:
-        return [{k: (float(v) if k != "limit" and v != "" else v) for k, v in r.items()}
-                for r in csv.DictReader(f)]
+    return read_history(out)
 
 
 class CoupledChecks:

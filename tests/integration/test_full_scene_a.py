@@ -17,6 +17,8 @@ import subprocess
 import tempfile
 import unittest
 
+from coupled_history import read_history
+
 BIN = os.environ["FLEXDIE_BIN"]
 SCENE = os.path.join(os.environ["FLEXDIE_SOURCE"], "cases", "al1060_elastic_die.textproto")
 
@@ -27,9 +29,7 @@ class FullSceneA(unittest.TestCase):
         cls.out = tempfile.mkdtemp(prefix="flexdie_scene_a_")
         cls.proc = subprocess.run([os.path.join(BIN, "flexdie-coupler"), "--scene", SCENE, "--launch",
                                    "--output", cls.out], capture_output=True, text=True, timeout=600)
-        with open(os.path.join(cls.out, "history.csv")) as f:
-            cls.rows = [{k: (float(v) if k != "limit" and v != "" else v) for k, v in r.items()}
-                        for r in csv.DictReader(f)]
+        cls.rows = read_history(cls.out)
         print("scene A: %d increments, h = %.4f, pole thickness %.5f, piston force %.1f N"
               % (len(cls.rows), cls.rows[-1]["h"], cls.rows[-1]["pole_thickness"],
                  cls.rows[-1]["piston_force"]))
