@@ -134,6 +134,10 @@ struct DieParameters {
   // The wall-face nodes less than this depth [mm] below the top corner are interface points
   // ("die.wall", top down), [0, height]; 0: none.
   double wall_surface_depth = 0;
+  // Springs D = factor |S_ii| (the last condensed S) on the interface points, added to the
+  // factorised tangent and taken off the condensed S again (exact, DieModel::condenseTangent):
+  // they keep it positive definite under the die's pressure, [0, 100]; 0: K itself.
+  double interface_shift = 1.0;
   bool piston = true;           // u_z = stroke at z = 0, frictionless
   bool symmetry_axis = true;    // u_r = 0 at r = 0
   double strain_increment_limit = 0.002;   // r2 of the die

@@ -11,8 +11,11 @@
 namespace flexdie {
 
 // CHOLMOD as LL^T, so that a matrix that is not positive definite fails instead of yielding
-// an indefinite LDL^T: simplicial up to 4000 unknowns, where it is faster (die at 456 nodes:
-// 4.6 vs 8 ms), supernodal above (die at 7296 nodes: 0.8 vs 1.4 s; bench_die_efgm). The symbolic
+// an indefinite LDL^T: simplicial up to 300 unknowns, supernodal above, where its dense BLAS
+// kernels (OpenBLAS, installed by ./flexdie) win: scene A's die (912 unknowns, 2.0e7 flops)
+// factorises in 8.1 ms against 11.8 and solves its 56 interface columns in 1.8 ms against 6.5;
+// at 240 unknowns the two are even (best of 30, tests/die_efgm/DieBenchmark.cpp NumericOnly).
+// With the reference BLAS supernodal is the slower one at every size here. The symbolic
 // analysis (ordering, elimination tree) is kept and reused while the sparsity pattern does not
 // change: a die or sheet refactorised every increment pays only for the numeric factorisation.
 struct SparseSolver::Backend {
@@ -23,7 +26,8 @@ struct SparseSolver::Backend {
   Eigen::SparseMatrix<double> matrix;
 
   bool samePattern(const Eigen::SparseMatrix<double>& m) const {
-    return outer.size() == std::size_t(m.outerSize() + 1) && inner.size() == std::size_t(m.nonZeros()) &&
+    return outer.size() == std::size_t(m.outerSize() + 1) &&
+           inner.size() == std::size_t(m.nonZeros()) &&
            std::equal(outer.begin(), outer.end(), m.outerIndexPtr()) &&
            std::equal(inner.begin(), inner.end(), m.innerIndexPtr());
   }
@@ -44,7 +48,8 @@ void SparseSolver::factorize(const Eigen::SparseMatrix<double>& input, Symmetry 
   Eigen::SparseMatrix<double>& matrix = backend_->matrix;
   matrix = input;
   matrix.makeCompressed();
-  const bool reuse = size_ == matrix.rows() && symmetry_ == symmetry && backend_->samePattern(matrix) &&
+  const bool reuse = size_ == matrix.rows() && symmetry_ == symmetry &&
+                     backend_->samePattern(matrix) &&
                      (symmetry == Symmetry::General ? backend_->umfpack.has_value()
                                                     : backend_->cholmod.has_value());
   size_ = matrix.rows();
@@ -62,14 +67,15 @@ void SparseSolver::factorize(const Eigen::SparseMatrix<double>& input, Symmetry 
       auto& llt = backend_->cholmod.emplace();
       llt.cholmod().print = 0;  // failures are reported below, not printed by CHOLMOD
       llt.setMode(symmetry == Symmetry::SymmetricIndefinite ? Eigen::CholmodLDLt
-                  : size_ <= 4000                           ? Eigen::CholmodSimplicialLLt
+                  : size_ <= 300                            ? Eigen::CholmodSimplicialLLt
                                                             : Eigen::CholmodSupernodalLLt);
       llt.analyzePattern(matrix);
       backend_->remember(matrix);
     }
     backend_->cholmod->factorize(matrix);
     if (backend_->cholmod->info() != Eigen::Success ||
-        (symmetry == Symmetry::SymmetricPositiveDefinite && backend_->cholmod->cholmod().status != CHOLMOD_OK))
+        (symmetry == Symmetry::SymmetricPositiveDefinite &&
+         backend_->cholmod->cholmod().status != CHOLMOD_OK))
       throw NumericalBreakdown("CHOLMOD factorisation failed (matrix not positive definite) for " +
                                context + " (" + std::to_string(size_) + " unknowns)");
   } else {

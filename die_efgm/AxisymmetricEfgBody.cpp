@@ -19,6 +19,12 @@ struct AxisymmetricEfgBody::Cell {
   std::vector<int> dofs;
   std::vector<int> points;
   std::vector<std::vector<int>> local;
+  std::vector<char> local_is_identity;  // per point: its nodes are the cell's, in order
+  // Where the cell's entries go in K's value array (buildPattern): entry (2a, 2b) of node pair
+  // (a, b) at positions[b * nodes + a], (2a + 1, 2b) right after it, and column 2b + 1's two
+  // entries column_length[b] further on (the two columns of a node share their row pattern).
+  std::vector<int> positions;
+  std::vector<int> column_length;
 };
 
 // A material point at the committed state: current gradients d Phi/dx (2 x n), current radius
@@ -72,6 +78,12 @@ AxisymmetricEfgBody::AxisymmetricEfgBody(const RectangleDomain& domain, int node
     for (const NodalIntegrationPoint& q : quadrature.points()) {
       addPoint(q.X, int(points_.size()), q.area).shape = q.shape;
       subcells_.push_back(q.subcells);
+      // sum_s w_s (G_s - G_L)^T (G_s - G_L): reference quantities, the same every increment.
+      const Eigen::Index n = Eigen::Index(q.shape.nodes.size());
+      Eigen::MatrixXd gram = Eigen::MatrixXd::Zero(n, n);
+      for (const SmoothingSubcell& sub : q.subcells)
+        gram.noalias() += sub.weight * (sub.difference.transpose() * sub.difference);
+      stabilization_gram_.push_back(std::move(gram));
     }
   } else {
     cells_radial_ = std::max(1, (nodes_radial - 1) / meshfree.cell_intervals);
@@ -116,6 +128,9 @@ void AxisymmetricEfgBody::buildCells() {
       for (int node : points_[q].shape.nodes)
         local.push_back(
             int(std::lower_bound(cell.nodes.begin(), cell.nodes.end(), node) - cell.nodes.begin()));
+      bool identity = local.size() == cell.nodes.size();
+      for (size_t a = 0; identity && a < local.size(); ++a) identity = local[a] == int(a);
+      cell.local_is_identity.push_back(identity);
       cell.local.push_back(std::move(local));
     }
   }
@@ -150,6 +165,24 @@ void AxisymmetricEfgBody::buildPattern() {
   }
   K_.finalize();
   K_.makeCompressed();
+  const int* outer = K_.outerIndexPtr();
+  const int* rows = K_.innerIndexPtr();
+  for (Cell& cell : cells_) {
+    const size_t nc = cell.nodes.size();
+    cell.positions.resize(nc * nc);
+    cell.column_length.resize(nc);
+    for (size_t b = 0; b < nc; ++b) {
+      const int column = 2 * cell.nodes[b];
+      cell.column_length[b] = outer[column + 1] - outer[column];
+      for (size_t a = 0; a < nc; ++a) {
+        const int* row =
+            std::lower_bound(rows + outer[column], rows + outer[column + 1], 2 * cell.nodes[a]);
+        FLEXDIE_ASSERT(*row == 2 * cell.nodes[a] && row[1] == 2 * cell.nodes[a] + 1,
+                       "die: a cell's node pair is missing from the stiffness pattern");
+        cell.positions[b * nc + a] = int(row - rows);
+      }
+    }
+  }
   pattern_built_ = true;
 }
 
@@ -272,21 +305,44 @@ void AxisymmetricEfgBody::scatterAdd(const std::vector<int>& dofs, const Eigen::
   }
 }
 
-// Geometric stiffness of point q: grad(du)^T sigma grad(du) in plane (both components) and
-// sigma_tt u_r^2 / r^2 in hoop.
-void AxisymmetricEfgBody::addGeometricStiffness(const Cell& cell, int q, const PointKinematics& k,
-                                                Eigen::MatrixXd& Kcell) const {
-  const MaterialPoint& p = points_[cell.points[q]];
-  const Eigen::Matrix2d s = p.sigma.topLeftCorner<2, 2>();
-  const Eigen::MatrixXd gs = k.volume * (k.grad.transpose() * s * k.grad);
-  const double hoop = axisymmetric() ? k.volume * p.sigma(2, 2) / (k.radius * k.radius) : 0.0;
-  for (size_t a = 0; a < p.shape.nodes.size(); ++a) {
-    for (size_t b = 0; b < p.shape.nodes.size(); ++b) {
-      const int ia = 2 * cell.local[q][a], ib = 2 * cell.local[q][b];
-      Kcell(ia, ib) += gs(a, b) + hoop * p.shape.phi(a) * p.shape.phi(b);
-      Kcell(ia + 1, ib + 1) += gs(a, b);
+void AxisymmetricEfgBody::scatterCell(const Cell& cell, const Eigen::MatrixXd& Kcell) {
+  double* values = K_.valuePtr();
+  const Eigen::Index nc = Eigen::Index(cell.nodes.size());
+  for (Eigen::Index b = 0; b < nc; ++b) {
+    const int* position = cell.positions.data() + b * nc;
+    const int next = cell.column_length[size_t(b)];
+    for (Eigen::Index a = 0; a < nc; ++a) {
+      double* v = values + position[a];
+      v[0] += Kcell(2 * a, 2 * b);
+      v[1] += Kcell(2 * a + 1, 2 * b);
+      v[next] += Kcell(2 * a, 2 * b + 1);
+      v[next + 1] += Kcell(2 * a + 1, 2 * b + 1);
     }
   }
+}
+
+// Geometric stiffness of point q: grad(du)^T sigma grad(du) in plane (both components, into
+// `both` per node pair) and sigma_tt u_r^2 / r^2 in hoop (into `hoop`, u_r only).
+void AxisymmetricEfgBody::addGeometricStiffness(const Cell& cell, int q, const PointKinematics& k,
+                                                Eigen::MatrixXd& both,
+                                                Eigen::MatrixXd& hoop) const {
+  const MaterialPoint& p = points_[cell.points[q]];
+  const Eigen::Matrix2d s = k.volume * p.sigma.topLeftCorner<2, 2>();
+  const Eigen::Matrix2Xd sg = s * k.grad;
+  const double h = axisymmetric() ? k.volume * p.sigma(2, 2) / (k.radius * k.radius) : 0.0;
+  const std::vector<int>& local = cell.local[q];
+  const Eigen::Index n = Eigen::Index(local.size());
+  if (cell.local_is_identity[size_t(q)]) {  // the point's nodes are the cell's (nodal integration)
+    both.noalias() += k.grad.transpose() * sg;
+    if (h != 0.0) hoop.noalias() += h * (p.shape.phi * p.shape.phi.transpose());
+    return;
+  }
+  const Eigen::MatrixXd gs = k.grad.transpose() * sg;
+  for (Eigen::Index b = 0; b < n; ++b)
+    for (Eigen::Index a = 0; a < n; ++a) {
+      both(local[a], local[b]) += gs(a, b);
+      hoop(local[a], local[b]) += h * p.shape.phi(a) * p.shape.phi(b);
+    }
 }
 
 // Modulus of the nodal-integration stabilization: alpha (G + |p|), p the point's mean stress. The
@@ -301,26 +357,25 @@ double AxisymmetricEfgBody::stabilizationModulus(const MaterialPoint& p) const {
 //   Pi_s = 1/2 sum_L sum_s c_L w_s |(G_s - G_L) u|^2  (the full in-plane gradient, both
 // components), zero for linear fields, so the patch tests and the volume constraint (one per
 // node) are untouched. Taken incrementally: K_s here, the force c K_s du summed at commit.
-void AxisymmetricEfgBody::addStabilization(const Cell& cell, int q, Eigen::MatrixXd& Kcell) const {
+void AxisymmetricEfgBody::addStabilization(const Cell& cell, int q, Eigen::MatrixXd& both) const {
   const int index = cell.points[q];
   if (!nodalIntegration() || !(meshfree_.nodal_stabilization > 0)) return;
   const double c = stabilizationModulus(points_[index]);
-  for (const SmoothingSubcell& s : subcells_[index]) {
-    const Eigen::MatrixXd M = c * s.weight * (s.difference.transpose() * s.difference);
-    for (Eigen::Index a = 0; a < M.rows(); ++a)
-      for (Eigen::Index b = 0; b < M.cols(); ++b) {
-        const int ia = 2 * cell.local[q][a], ib = 2 * cell.local[q][b];
-        Kcell(ia, ib) += M(a, b);
-        Kcell(ia + 1, ib + 1) += M(a, b);
-      }
+  const Eigen::MatrixXd& gram = stabilization_gram_[size_t(index)];
+  const std::vector<int>& local = cell.local[q];
+  if (cell.local_is_identity[size_t(q)]) {
+    both.noalias() += c * gram;
+    return;
   }
+  for (Eigen::Index b = 0; b < gram.cols(); ++b)
+    for (Eigen::Index a = 0; a < gram.rows(); ++a) both(local[a], local[b]) += c * gram(a, b);
 }
 
 const Eigen::SparseMatrix<double>& AxisymmetricEfgBody::assembleTangent(long increment) {
   if (!pattern_built_) buildPattern();
   std::fill(K_.valuePtr(), K_.valuePtr() + K_.nonZeros(), 0.0);
   std::vector<PointKinematics> k;
-  Eigen::MatrixXd B, Bstack, CB, Kcell;
+  Eigen::MatrixXd B, Bstack, CB, Kcell, both, hoop;
   for (const Cell& cell : cells_) {
     const int nq = int(cell.points.size()), nd = int(cell.dofs.size());
     k.resize(nq);
@@ -352,11 +407,21 @@ const Eigen::SparseMatrix<double>& AxisymmetricEfgBody::assembleTangent(long inc
           k[q].volume * materialTangent(points_[cell.points[q]], jacobian) * Bq;
     }
     Kcell.noalias() = Bstack.transpose() * CB;
+    // The parts that act alike on u_r and u_z (geometric in plane, stabilization) per node pair,
+    // and the hoop part on u_r alone.
+    const Eigen::Index nc = Eigen::Index(cell.nodes.size());
+    both.setZero(nc, nc);
+    hoop.setZero(nc, nc);
     for (int q = 0; q < nq; ++q) {
-      addGeometricStiffness(cell, q, k[q], Kcell);
-      addStabilization(cell, q, Kcell);
+      addGeometricStiffness(cell, q, k[q], both, hoop);
+      addStabilization(cell, q, both);
     }
-    scatterAdd(cell.dofs, Kcell);
+    for (Eigen::Index b = 0; b < nc; ++b)
+      for (Eigen::Index a = 0; a < nc; ++a) {
+        Kcell(2 * a, 2 * b) += both(a, b) + hoop(a, b);
+        Kcell(2 * a + 1, 2 * b + 1) += both(a, b);
+      }
+    scatterCell(cell, Kcell);
   }
   for (const PenaltyConstraint& c : penalties_) {
     for (size_t p = 0; p < c.shapes.size(); ++p) {
@@ -541,13 +606,10 @@ void AxisymmetricEfgBody::commitIncrement(const Eigen::VectorXd& du, long increm
     Eigen::Matrix2Xd dU(2, shape.nodes.size());  // rows u_r, u_z over the point's nodes
     for (size_t a = 0; a < shape.nodes.size(); ++a)
       dU.col(Eigen::Index(a)) = du.segment<2>(2 * shape.nodes[a]);
-    const double c = stabilizationModulus(points_[q]);
-    for (const SmoothingSubcell& s : subcells_[q]) {
-      const Eigen::Matrix2d dH = dU * s.difference.transpose();       // (G_s - G_L) du, 2 x 2
-      const Eigen::Matrix2Xd f = c * s.weight * (dH * s.difference);  // per node, per component
-      for (size_t a = 0; a < shape.nodes.size(); ++a)
-        stabilization_force_.segment<2>(2 * shape.nodes[a]) += f.col(Eigen::Index(a));
-    }
+    // c sum_s w_s (G_s - G_L)^T (G_s - G_L) du, per node and component.
+    const Eigen::Matrix2Xd f = stabilizationModulus(points_[q]) * (dU * stabilization_gram_[q]);
+    for (size_t a = 0; a < shape.nodes.size(); ++a)
+      stabilization_force_.segment<2>(2 * shape.nodes[a]) += f.col(Eigen::Index(a));
   }
   for (size_t q = 0; q < updated.size(); ++q) {
     points_[q].F = updated[q].F;

@@ -173,11 +173,12 @@ class AxisymmetricEfgBody {
   void kinematics(const MaterialPoint& point, PointKinematics& k) const;
   void strainOperator(const Cell& cell, int q, const PointKinematics& k, Eigen::MatrixXd& B) const;
   void addGeometricStiffness(const Cell& cell, int q, const PointKinematics& k,
-                             Eigen::MatrixXd& Kcell) const;
+                             Eigen::MatrixXd& both, Eigen::MatrixXd& hoop) const;
   double stabilizationModulus(const MaterialPoint& point) const;
-  void addStabilization(const Cell& cell, int q, Eigen::MatrixXd& Kcell) const;
+  void addStabilization(const Cell& cell, int q, Eigen::MatrixXd& both) const;
   Eigen::Matrix4d materialTangent(const MaterialPoint& point, double cell_jacobian) const;
   void scatterAdd(const std::vector<int>& dofs, const Eigen::MatrixXd& block);
+  void scatterCell(const Cell& cell, const Eigen::MatrixXd& Kcell);  // through cell.positions
   void advanceCell(const Cell& cell, const Eigen::VectorXd& du, std::vector<PointState>* out,
                    bool cell_mean, StrainIncrementMeasure& measure) const;
   double cellJacobian(const Cell& cell) const;
@@ -192,6 +193,7 @@ class AxisymmetricEfgBody {
   std::vector<MaterialPoint> points_;
   std::vector<Cell> cells_;
   std::vector<std::vector<SmoothingSubcell>> subcells_;  // per point (nodal integration)
+  std::vector<Eigen::MatrixXd> stabilization_gram_;      // sum_s w_s D_s^T D_s, per point
   Eigen::VectorXd stabilization_force_;                  // accumulated c K_s du
   std::vector<PenaltyConstraint> penalties_;
   Eigen::SparseMatrix<double> K_;

@@ -139,23 +139,38 @@ CondensedSystem DieModel::condense(const IncrementLoad& load) {
 }
 
 // K at the current state, factorised, condensed with the right-hand side f_ (class comment).
+// The factorised matrix is K' = K + Gm^T D Gm (D = interfaceShift(), springs on the interface
+// points): by the Woodbury identity (Gm K'^-1 Gm^T)^-1 = S + D exactly, so S = S' - D with
+// S' = (Gm Y')^-1, Y' = K'^-1 Gm^T, and the recovery du = u0' + Y' S' (d - d0') (class comment).
+// K itself, whose top face is free, turns indefinite under the die's pressure (the rotational
+// modes' geometric stiffness -p); K' stays positive definite while S + D does and the interior
+// (Gm du = 0) is stable, so it is factorised by supernodal Cholesky, backward stable, instead of
+// LDL^T without pivoting: scene A reaches h = 30 with no indefinite factorisation left, and the
+// condensation (supernodal, OpenBLAS) takes 12 ms per increment against 23
+// (docs/validation-coupled.md).
 CondensedSystem DieModel::condenseTangent(const std::string& context) {
   const auto assembly_start = std::chrono::steady_clock::now();
   K_ = body_->assembleTangent(increment_);
+  shift_ = interfaceShift();
+  if (shift_.size()) {
+    const Eigen::SparseMatrix<double> springs = Gm_.transpose() * shift_.asDiagonal() * Gm_;
+    shifted_ = K_ + springs;
+  }
+  const Eigen::SparseMatrix<double>& K = shift_.size() ? shifted_ : K_;
   const double assembly_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - assembly_start).count();
-  factorize(context);
+  factorize(K, context);
   const Eigen::MatrixXd GmT = Gm_.transpose();
   Y_ = solver_.solve(GmT);
   u0_ = solver_.solve(f_);
   // LDL^T has no pivoting: if a tiny pivot spoiled the solves (normwise backward error
   // |K y - b| / (|K| |y| + |b|) above 1e-12), factorise with LU instead.
   if (solver_.symmetry() == Symmetry::SymmetricIndefinite) {
-    const double k = K_.norm();
-    const double eY = (K_ * Y_ - GmT).norm() / (k * Y_.norm() + GmT.norm());
-    const double eu = (K_ * u0_ - f_).norm() / (k * u0_.norm() + f_.norm() + 1e-300);
+    const double k = K.norm();
+    const double eY = (K * Y_ - GmT).norm() / (k * Y_.norm() + GmT.norm());
+    const double eu = (K * u0_ - f_).norm() / (k * u0_.norm() + f_.norm() + 1e-300);
     if (!(eY <= 1e-12) || !(eu <= 1e-12)) {
-      solver_.factorize(K_, Symmetry::General, context + " (indefinite, LU)");
+      solver_.factorize(K, Symmetry::General, context + " (indefinite, LU)");
       Y_ = solver_.solve(GmT);
       u0_ = solver_.solve(f_);
     }
@@ -166,18 +181,32 @@ CondensedSystem DieModel::condenseTangent(const std::string& context) {
   if (!lu.isInvertible() || lu.rcond() < 1e-14)
     throw NumericalBreakdown("die: interface compliance Gm K^-1 Gm^T is singular (rcond " +
                              std::to_string(lu.rcond()) + "), " + context);
-  S_ = lu.inverse();
-  S_ = 0.5 * (S_ + S_.transpose()).eval();
+  Sp_ = lu.inverse();
+  Sp_ = 0.5 * (Sp_ + Sp_.transpose()).eval();
+  S_ = Sp_;
+  if (shift_.size()) S_.diagonal() -= shift_;
   d0_ = Gm_ * u0_;
   CondensedSystem system;
   system.S = S_;
-  system.g = S_ * d0_;
+  system.g = Sp_ * d0_;
   system.geometry = interfaceGeometry();
   system.symmetric = true;
   system.assembly_seconds = assembly_seconds;
   condensed_ = true;
   recovered_ = false;
   return system;
+}
+
+// D = shift factor * |S_ii| of the last condensed S (scaled per point: S grows with the ring's
+// radius), floored at 1e-3 of its largest entry; none before the first condensation (the
+// unstressed K is positive definite) or with a shift factor of 0.
+Eigen::VectorXd DieModel::interfaceShift() const {
+  const double beta = parameters_.interface_shift;
+  if (!(beta > 0) || S_.rows() != Gm_.rows()) return {};
+  const Eigen::VectorXd diagonal = S_.diagonal().cwiseAbs();
+  const double floor = 1e-3 * diagonal.maxCoeff();
+  if (!(floor > 0) || !diagonal.allFinite()) return {};
+  return beta * diagonal.cwiseMax(floor);
 }
 
 // CHOLMOD while K is positive definite. Under a large compressive (hydrostatic) stress the die's
@@ -188,18 +217,27 @@ CondensedSystem DieModel::condenseTangent(const std::string& context) {
 // S + Kc is positive definite whenever the monolithic one is. Once indefinite, the tangent
 // usually stays so (the pressure only grows): LDL^T first then, Cholesky retried every 50
 // increments. (Scene B: 150-300 ms per increment with UMFPACK, 35-85 ms with LDL^T.)
-void DieModel::factorize(const std::string& context) {
+void DieModel::factorize(const Eigen::SparseMatrix<double>& K, const std::string& context) {
   if (indefinite_tangent_ && increment_ % 50 != 0) {
-    solver_.factorize(K_, Symmetry::SymmetricIndefinite, context + " (indefinite, LDL^T)");
+    solver_.factorize(K, Symmetry::SymmetricIndefinite, context + " (indefinite, LDL^T)");
     return;
   }
   try {
-    solver_.factorize(K_, Symmetry::SymmetricPositiveDefinite, context);
+    solver_.factorize(K, Symmetry::SymmetricPositiveDefinite, context);
     indefinite_tangent_ = false;
   } catch (const NumericalBreakdown&) {
-    solver_.factorize(K_, Symmetry::SymmetricIndefinite, context + " (indefinite, LDL^T)");
+    solver_.factorize(K, Symmetry::SymmetricIndefinite, context + " (indefinite, LDL^T)");
     indefinite_tangent_ = true;
   }
+}
+
+// dlambda = S (d - d0) with S = S' - D and d0 = K^-1 f mapped: S' (d - d0') - D d, and
+// du = u0' + Y' (dlambda + D d) = u0' + Y' S' (d - d0') (condenseTangent()).
+void DieModel::recoverIncrement(const Eigen::VectorXd& d) {
+  const Eigen::VectorXd interface_force = Sp_ * (d - d0_);
+  dlambda_ = interface_force;
+  if (shift_.size()) dlambda_ -= shift_.cwiseProduct(d);
+  du_ = u0_ + Y_ * interface_force;
 }
 
 Recovery DieModel::recover(const Eigen::VectorXd& interface_increment) {
@@ -207,8 +245,7 @@ Recovery DieModel::recover(const Eigen::VectorXd& interface_increment) {
   if (interface_increment.size() != d0_.size())
     throw UserError("die: interface increment has " + std::to_string(interface_increment.size()) +
                     " entries, expected " + std::to_string(d0_.size()));
-  dlambda_ = S_ * (interface_increment - d0_);
-  du_ = u0_ + Y_ * dlambda_;
+  recoverIncrement(interface_increment);
   recovered_ = true;
   const StrainIncrementMeasure measure =
       body_->measureIncrement(du_, parameters_.strain_increment_cell_mean);
@@ -251,7 +288,7 @@ CorrectionSystem DieModel::condenseCorrection() {
   c.residual_norm = relativeNorm(f_);
   u0_ = solver_.solve(f_);
   d0_ = Gm_ * u0_;
-  c.g = S_ * d0_;
+  c.g = Sp_ * d0_;
   c.geometry = interfaceGeometry();
   recovered_ = false;
   return c;
@@ -263,8 +300,7 @@ void DieModel::applyCorrection(const Eigen::VectorXd& d) {
                     " entries, expected " + std::to_string(d0_.size()));
   if (!before_correction_)  // the committed trial's state
     before_correction_ = Saved{body_->state(), lambda_, internal_force_};
-  dlambda_ = S_ * (d - d0_);
-  du_ = u0_ + Y_ * dlambda_;
+  recoverIncrement(d);
   // A correction larger than an admissible step (r2) is a diverging iteration.
   const StrainIncrementMeasure measure =
       body_->measureIncrement(du_, parameters_.strain_increment_cell_mean);

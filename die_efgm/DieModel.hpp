@@ -7,10 +7,12 @@
 // z = height) at their physical positions, and the wall-face nodes less than wall_surface_depth
 // below the top corner too (surface "wall"); the interface DOFs are the physical displacement
 // increments d = Gm du of those points (Gm the MLS map from nodal parameters), so the G sent to
-// the coupler is the identity. With one CHOLMOD factorisation of K per increment:
-//   Y = K^{-1} Gm^T,  u0 = K^{-1} f,  C = Gm Y,  S = C^{-1},  d0 = Gm u0,  g = S d0,
-// and after the coupler's answer d:  dlambda = S (d - d0),  du = u0 + Y dlambda
-// (= K^{-1} (f + Gm^T S (d - d0))). dlambda is the interface force increment on the die; its sum
+// the coupler is the identity. With one CHOLMOD factorisation per increment of
+// K' = K + Gm^T D Gm (D >= 0 diagonal springs on the interface points, interfaceShift()):
+//   Y = K'^{-1} Gm^T,  u0 = K'^{-1} f,  S' = (Gm Y)^{-1},  S = S' - D,  d0 = Gm u0,  g = S' d0,
+// and after the coupler's answer d:  dlambda = S' (d - d0) - D d,  du = u0 + Y S' (d - d0),
+// which is K du = f + Gm^T dlambda, Gm du = d exactly (Woodbury); D = 0 gives the plain
+// S = (Gm K^{-1} Gm^T)^{-1}. dlambda is the interface force increment on the die; its sum
 // lambda is kept, so the out-of-balance force of the committed state,
 //   R = f_penalty(u, targets) + Gm^T lambda - f_int(sigma),
 // enters the next increment's right-hand side f = R + (penalty target increments) (residual-force
@@ -40,8 +42,8 @@ class DieModel final : public CoupledParticipant {
   void setContactForces(const Eigen::VectorXd& point_forces) override;
   Summary commit(double r_min) override;
   // Equilibrium iteration with this increment's factorisation: R = the out-of-balance force of
-  // the current state, u0 = K^-1 R, g_c = S Gm u0; the correction d then as recover()'s
-  // dlambda = S (d - Gm u0), du = u0 + Y dlambda, applied in full.
+  // the current state, u0 = K'^-1 R, g_c = S' Gm u0; the correction d then as recover()'s
+  // dlambda = S' (d - Gm u0) - D d, du = u0 + Y S' (d - Gm u0), applied in full.
   CorrectionSystem condenseCorrection() override;
   void applyCorrection(const Eigen::VectorXd& interface_correction) override;
   void revertCorrection() override;
@@ -55,7 +57,7 @@ class DieModel final : public CoupledParticipant {
   const AxisymmetricEfgBody& body() const { return *body_; }
   double stroke() const { return stroke_; }
   double pistonForce() const;
-  double boundaryVolume() const;   // enclosed by the deformed boundary [mm^3]
+  double boundaryVolume() const;  // enclosed by the deformed boundary [mm^3]
   double boundaryVolume0() const { return boundary_volume0_; }  // initial
   Summary summary() const;
   const Eigen::SparseMatrix<double>& stiffness() const { return K_; }  // K of the last condense
@@ -69,7 +71,9 @@ class DieModel final : public CoupledParticipant {
   Eigen::VectorXd outOfBalance() const;
   double outOfBalanceNorm() const;  // |R| / |f_int| of the current state
   double relativeNorm(const Eigen::VectorXd& R) const;
-  void factorize(const std::string& context);
+  void factorize(const Eigen::SparseMatrix<double>& K, const std::string& context);
+  Eigen::VectorXd interfaceShift() const;
+  void recoverIncrement(const Eigen::VectorXd& interface_increment);
   CondensedSystem condenseTangent(const std::string& context);
 
   DieParameters parameters_;
@@ -93,7 +97,9 @@ class DieModel final : public CoupledParticipant {
   SparseSolver solver_;
   Eigen::SparseMatrix<double> K_;
   Eigen::VectorXd f_, u0_, d0_, du_, dlambda_;
-  Eigen::MatrixXd Y_, S_;
+  Eigen::MatrixXd Y_, S_, Sp_;           // Y' = K'^-1 Gm^T, S, S' = S + D (condenseTangent())
+  Eigen::VectorXd shift_;                // D, empty: none
+  Eigen::SparseMatrix<double> shifted_;  // K' = K + Gm^T D Gm
   double stroke_increment_ = 0;
   bool condensed_ = false, recovered_ = false;
   bool indefinite_tangent_ = false;

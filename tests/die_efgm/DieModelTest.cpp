@@ -24,7 +24,9 @@ namespace flexdie {
 namespace {
 
 using test::plateAnswer;
-SceneParameters sceneA(int nr = 24, int nz = 19) { return test::sceneADie(nr, nz); }
+SceneParameters sceneA(int nr = 24, int nz = 19) {
+  return test::sceneADie(nr, nz);
+}
 
 void advance(DieModel& die, int increments, double stroke_increment, bool print = false) {
   for (int k = 0; k < increments; ++k) {
@@ -89,6 +91,40 @@ TEST(DieModel, CondensationThenRecoveryReproducesTheFullSolve) {
     EXPECT_LT(error, 1e-10);
     EXPECT_LT(interface_error, 1e-10);
     EXPECT_TRUE(system.geometry.G.isApprox(Eigen::MatrixXd::Identity(n, n).sparseView()));
+  }
+}
+
+// The springs D on the interface points (die { interface_shift }) change the factorised matrix,
+// K' = K + Gm^T D Gm, not the condensed system: S = S' - D and g = S' Gm K'^-1 f equal the
+// unshifted (Gm K^-1 Gm^T)^-1 and S Gm K^-1 f (Woodbury). Two dies, shift 0 and 1, take the
+// same five increments; at the sixth their S, g and recovered du agree to 1e-10 relative, the
+// rounding of two factorisations of matrices with condition ~1e6 (the penalties).
+TEST(DieModel, InterfaceShiftLeavesTheCondensedSystemUnchanged) {
+  SceneParameters plain = sceneA(12, 10), shifted = plain;
+  plain.die->interface_shift = 0.0;
+  shifted.die->interface_shift = 1.0;
+  plain.die->wall_surface_depth = shifted.die->wall_surface_depth = 10.0;
+  DieModel a(plain), b(shifted);
+  for (int k = 1; k <= 6; ++k) {
+    IncrementLoad load;
+    load.increment = k;
+    load.stroke_increment = 0.2;
+    const CondensedSystem sa = a.condense(load), sb = b.condense(load);
+    const double eS = (sa.S - sb.S).norm() / sa.S.norm(), eg = (sa.g - sb.g).norm() / sa.g.norm();
+    const Eigen::VectorXd d = plateAnswer(sa, 1e3);
+    a.recover(d);
+    b.recover(d);
+    const double eu =
+        (a.trialNodalIncrement() - b.trialNodalIncrement()).norm() / a.trialNodalIncrement().norm();
+    if (k == 6)
+      std::printf(
+          "[ measured ] shifted vs plain condensation, increment 6: S %.2e, g %.2e, du %.2e\n", eS,
+          eg, eu);
+    EXPECT_LT(eS, 1e-10) << "increment " << k;
+    EXPECT_LT(eg, 1e-10) << "increment " << k;
+    EXPECT_LT(eu, 1e-10) << "increment " << k;
+    a.commit(1.0);
+    b.commit(1.0);
   }
 }
 
