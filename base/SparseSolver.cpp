@@ -19,7 +19,9 @@ namespace flexdie {
 // analysis (ordering, elimination tree) is kept and reused while the sparsity pattern does not
 // change: a die or sheet refactorised every increment pays only for the numeric factorisation.
 struct SparseSolver::Backend {
-  std::optional<Eigen::CholmodDecomposition<Eigen::SparseMatrix<double>, Eigen::Lower>> cholmod;
+  // The upper triangle: CHOLMOD's supernodal factorisation works on it directly (with the lower
+  // one it first transposes the matrix, 1.5 ms of the die's 6.7 ms).
+  std::optional<Eigen::CholmodDecomposition<Eigen::SparseMatrix<double>, Eigen::Upper>> cholmod;
   std::optional<Eigen::UmfPackLU<Eigen::SparseMatrix<double>>> umfpack;
   std::vector<Eigen::SparseMatrix<double>::StorageIndex> outer, inner;  // analysed pattern
   // The factorised matrix, kept alive: Eigen's UMFPACK wrapper solves with pointers into it.
@@ -69,6 +71,12 @@ void SparseSolver::factorize(const Eigen::SparseMatrix<double>& input, Symmetry 
       llt.setMode(symmetry == Symmetry::SymmetricIndefinite ? Eigen::CholmodLDLt
                   : size_ <= 300                            ? Eigen::CholmodSimplicialLLt
                                                             : Eigen::CholmodSupernodalLLt);
+      // Relaxed supernodes, 8 times CHOLMOD's default column counts (4, 16, 48) with its
+      // default fractions of explicit zeros: fewer, larger dense blocks for BLAS. The die's
+      // factorisation: 5.2 -> 3.5-4.3 ms (best of 40, the default ordering).
+      llt.cholmod().nrelax[0] = 32;
+      llt.cholmod().nrelax[1] = 128;
+      llt.cholmod().nrelax[2] = 384;
       llt.analyzePattern(matrix);
       backend_->remember(matrix);
     }

@@ -10,22 +10,52 @@
 
 #include "base/Error.hpp"
 
+extern char** environ;
+
 namespace flexdie {
 
-ProcessLauncher::~ProcessLauncher() { terminateAll(2.0); }
+namespace {
+
+// The coupler's environment, with OMP_THREAD_LIMIT=1 unless the user set it: CHOLMOD's
+// supernodal factorisation opens OpenMP teams of a fixed size (4 threads here) whose spinning
+// costs more than it gains at the die's size and takes the CPU from the other two processes
+// (scene A's die condensation: 18 -> 12 ms per increment with the limit,
+// docs/validation-coupled.md).
+std::vector<std::string> participantEnvironment() {
+  std::vector<std::string> env;
+  bool limit = false;
+  for (char** e = environ; e && *e; ++e) {
+    env.emplace_back(*e);
+    limit = limit || env.back().rfind("OMP_THREAD_LIMIT=", 0) == 0;
+  }
+  if (!limit) env.emplace_back("OMP_THREAD_LIMIT=1");
+  return env;
+}
+
+}  // namespace
+
+ProcessLauncher::~ProcessLauncher() {
+  terminateAll(2.0);
+}
 
 void ProcessLauncher::launch(const std::string& role, const std::vector<std::string>& argv) {
   FLEXDIE_ASSERT(!argv.empty(), "empty command for " + role);
   std::vector<char*> args;
   for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
+  // Built before fork: the child of a threaded process (ZeroMQ's I/O threads) may only call
+  // async-signal-safe functions, so no setenv there.
+  const std::vector<std::string> environment = participantEnvironment();
+  std::vector<char*> envp;
+  for (const auto& e : environment) envp.push_back(const_cast<char*>(e.c_str()));
+  envp.push_back(nullptr);
   const pid_t pid = fork();
   if (pid < 0) throw UserError("cannot start '" + argv[0] + "' for " + role + ": fork failed");
   if (pid == 0) {
     // Own process group: a Ctrl-C meant for the run reaches the coupler, which stops the
     // participants in order (Abort) and keeps what was written.
     setpgid(0, 0);
-    execvp(args[0], args.data());
+    execvpe(args[0], args.data(), envp.data());
     const std::string message = "flexdie-coupler: cannot execute '" + argv[0] + "' for role " +
                                 role + ": " + std::strerror(errno) + "\n";
     (void)!write(2, message.data(), message.size());
@@ -64,7 +94,8 @@ std::vector<std::string> ProcessLauncher::waitAll(double timeout_s) {
   std::vector<std::string> failed;
   for (auto& [role, child] : children_) {
     while (!child.exited &&
-           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() < timeout_s) {
+           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() <
+               timeout_s) {
       poll(child);
       if (!child.exited) std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }

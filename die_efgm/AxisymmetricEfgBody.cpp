@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <future>
 #include <numbers>
 #include <sstream>
 
@@ -183,6 +184,24 @@ void AxisymmetricEfgBody::buildPattern() {
       }
     }
   }
+  // The penalty part of K (constant: reference shape values, fixed alpha and weights).
+  penalty_values_.assign(size_t(K_.nonZeros()), 0.0);
+  for (const PenaltyConstraint& c : penalties_) {
+    for (size_t p = 0; p < c.shapes.size(); ++p) {
+      const ShapeValues& s = c.shapes[p];
+      const int n = int(s.nodes.size());
+      std::vector<int> dofs(2 * n);
+      Eigen::MatrixXd block = Eigen::MatrixXd::Zero(2 * n, 2 * n);
+      for (int a = 0; a < n; ++a) {
+        dofs[2 * a] = 2 * s.nodes[a];
+        dofs[2 * a + 1] = 2 * s.nodes[a] + 1;
+        for (int b = 0; b < n; ++b)
+          block(2 * a + c.component, 2 * b + c.component) =
+              c.alpha * c.weights[p] * s.phi(a) * s.phi(b);
+      }
+      scatterAdd(dofs, block, penalty_values_.data());
+    }
+  }
   pattern_built_ = true;
 }
 
@@ -292,10 +311,10 @@ Eigen::Matrix4d AxisymmetricEfgBody::materialTangent(const MaterialPoint& p,
   return mooney_rivlin_->tangent(F);
 }
 
-void AxisymmetricEfgBody::scatterAdd(const std::vector<int>& dofs, const Eigen::MatrixXd& block) {
+void AxisymmetricEfgBody::scatterAdd(const std::vector<int>& dofs, const Eigen::MatrixXd& block,
+                                     double* values) const {
   const int* outer = K_.outerIndexPtr();
   const int* rows = K_.innerIndexPtr();
-  double* values = K_.valuePtr();
   for (size_t b = 0; b < dofs.size(); ++b) {
     int position = outer[dofs[b]];
     for (size_t a = 0; a < dofs.size(); ++a) {
@@ -305,8 +324,8 @@ void AxisymmetricEfgBody::scatterAdd(const std::vector<int>& dofs, const Eigen::
   }
 }
 
-void AxisymmetricEfgBody::scatterCell(const Cell& cell, const Eigen::MatrixXd& Kcell) {
-  double* values = K_.valuePtr();
+void AxisymmetricEfgBody::scatterCell(const Cell& cell, const Eigen::MatrixXd& Kcell,
+                                      double* values) const {
   const Eigen::Index nc = Eigen::Index(cell.nodes.size());
   for (Eigen::Index b = 0; b < nc; ++b) {
     const int* position = cell.positions.data() + b * nc;
@@ -371,12 +390,31 @@ void AxisymmetricEfgBody::addStabilization(const Cell& cell, int q, Eigen::Matri
     for (Eigen::Index a = 0; a < gram.rows(); ++a) both(local[a], local[b]) += c * gram(a, b);
 }
 
+// The cells in two fixed halves on two threads, each into its own value array, summed in a fixed
+// order: the same K on any machine (scene A's die: 3.2 -> ... ms, docs/validation-coupled.md).
+// The penalty part, constant (reference shape values), is added from penalty_values_.
 const Eigen::SparseMatrix<double>& AxisymmetricEfgBody::assembleTangent(long increment) {
   if (!pattern_built_) buildPattern();
-  std::fill(K_.valuePtr(), K_.valuePtr() + K_.nonZeros(), 0.0);
+  const size_t half = cells_.size() / 2;
+  second_half_values_.assign(size_t(K_.nonZeros()), 0.0);
+  std::future<void> second = std::async(std::launch::async, [&] {
+    assembleCells(half, cells_.size(), second_half_values_.data(), increment);
+  });
+  double* values = K_.valuePtr();
+  std::copy(penalty_values_.begin(), penalty_values_.end(), values);
+  assembleCells(0, half, values, increment);
+  second.get();
+  for (size_t i = 0; i < second_half_values_.size(); ++i) values[i] += second_half_values_[i];
+  return K_;
+}
+
+// Cells [begin, end) into `values` (K's value array).
+void AxisymmetricEfgBody::assembleCells(size_t begin, size_t end, double* values,
+                                        long increment) const {
   std::vector<PointKinematics> k;
   Eigen::MatrixXd B, Bstack, CB, Kcell, both, hoop;
-  for (const Cell& cell : cells_) {
+  for (size_t c = begin; c < end; ++c) {
+    const Cell& cell = cells_[c];
     const int nq = int(cell.points.size()), nd = int(cell.dofs.size());
     k.resize(nq);
     Bstack.setZero(4 * nq, nd);
@@ -421,25 +459,8 @@ const Eigen::SparseMatrix<double>& AxisymmetricEfgBody::assembleTangent(long inc
         Kcell(2 * a, 2 * b) += both(a, b) + hoop(a, b);
         Kcell(2 * a + 1, 2 * b + 1) += both(a, b);
       }
-    scatterCell(cell, Kcell);
+    scatterCell(cell, Kcell, values);
   }
-  for (const PenaltyConstraint& c : penalties_) {
-    for (size_t p = 0; p < c.shapes.size(); ++p) {
-      const ShapeValues& s = c.shapes[p];
-      const int n = int(s.nodes.size());
-      std::vector<int> dofs(2 * n);
-      Eigen::MatrixXd block = Eigen::MatrixXd::Zero(2 * n, 2 * n);
-      for (int a = 0; a < n; ++a) {
-        dofs[2 * a] = 2 * s.nodes[a];
-        dofs[2 * a + 1] = 2 * s.nodes[a] + 1;
-        for (int b = 0; b < n; ++b)
-          block(2 * a + c.component, 2 * b + c.component) =
-              c.alpha * c.weights[p] * s.phi(a) * s.phi(b);
-      }
-      scatterAdd(dofs, block);
-    }
-  }
-  return K_;
 }
 
 // f = sum_q Bbar^T s dv = sum_q [B^T s + (bbar - b) tr(s)/3] dv, bbar the cell mean of b.

@@ -177,8 +177,10 @@ class AxisymmetricEfgBody {
   double stabilizationModulus(const MaterialPoint& point) const;
   void addStabilization(const Cell& cell, int q, Eigen::MatrixXd& both) const;
   Eigen::Matrix4d materialTangent(const MaterialPoint& point, double cell_jacobian) const;
-  void scatterAdd(const std::vector<int>& dofs, const Eigen::MatrixXd& block);
-  void scatterCell(const Cell& cell, const Eigen::MatrixXd& Kcell);  // through cell.positions
+  void assembleCells(size_t begin, size_t end, double* values, long increment) const;
+  // Into `values`, K's value array: by search in the pattern, or through cell.positions.
+  void scatterAdd(const std::vector<int>& dofs, const Eigen::MatrixXd& block, double* values) const;
+  void scatterCell(const Cell& cell, const Eigen::MatrixXd& Kcell, double* values) const;
   void advanceCell(const Cell& cell, const Eigen::VectorXd& du, std::vector<PointState>* out,
                    bool cell_mean, StrainIncrementMeasure& measure) const;
   double cellJacobian(const Cell& cell) const;
@@ -197,6 +199,8 @@ class AxisymmetricEfgBody {
   Eigen::VectorXd stabilization_force_;                  // accumulated c K_s du
   std::vector<PenaltyConstraint> penalties_;
   Eigen::SparseMatrix<double> K_;
+  std::vector<double> penalty_values_;      // the penalty part of K's values (buildPattern)
+  std::vector<double> second_half_values_;  // the second thread's cells (assembleTangent)
   bool pattern_built_ = false;
   Eigen::VectorXd u_;
 };

@@ -332,8 +332,7 @@ void DieModel::setContactForces(const Eigen::VectorXd& point_forces) {
   if (!point_forces.allFinite())
     throw NumericalBreakdown("die: non-finite (NaN) contact forces after increment " +
                              std::to_string(increment_));
-  lambda_ = point_forces;
-  internal_force_ = body_->internalForce();
+  lambda_ = point_forces;  // the internal force depends on the state only: kept
 }
 
 double DieModel::pistonForce() const {
