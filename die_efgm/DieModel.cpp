@@ -152,10 +152,7 @@ CondensedSystem DieModel::condenseTangent(const std::string& context) {
   const auto assembly_start = std::chrono::steady_clock::now();
   K_ = body_->assembleTangent(increment_);
   shift_ = interfaceShift();
-  if (shift_.size()) {
-    const Eigen::SparseMatrix<double> springs = Gm_.transpose() * shift_.asDiagonal() * Gm_;
-    shifted_ = K_ + springs;
-  }
+  if (shift_.size()) addInterfaceSprings();
   const Eigen::SparseMatrix<double>& K = shift_.size() ? shifted_ : K_;
   const double assembly_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - assembly_start).count();
@@ -195,6 +192,43 @@ CondensedSystem DieModel::condenseTangent(const std::string& context) {
   condensed_ = true;
   recovered_ = false;
   return system;
+}
+
+// K' = K + Gm^T D Gm into shifted_. Where K's pattern holds every DOF pair an interface point
+// couples (scene A's and B's nodal-integration dies: a point's MLS support lies inside its
+// node's smoothed-gradient support), the entries D_i Gm_ia Gm_ib are listed once and added to
+// K's values each increment; otherwise (background cells on a coarse cloud) by a sparse sum.
+void DieModel::addInterfaceSprings() {
+  if (springs_in_pattern_ && (spring_entries_.empty() || shifted_.nonZeros() != K_.nonZeros()))
+    listInterfaceSprings();
+  if (!springs_in_pattern_) {
+    const Eigen::SparseMatrix<double> springs = Gm_.transpose() * shift_.asDiagonal() * Gm_;
+    shifted_ = K_ + springs;
+    return;
+  }
+  std::copy(K_.valuePtr(), K_.valuePtr() + K_.nonZeros(), shifted_.valuePtr());
+  double* values = shifted_.valuePtr();
+  for (const SpringEntry& e : spring_entries_) values[e.position] += shift_(e.row) * e.coefficient;
+}
+
+void DieModel::listInterfaceSprings() {
+  shifted_ = K_;
+  spring_entries_.clear();
+  const Eigen::SparseMatrix<double> GmT = Gm_.transpose();  // column i: row i of Gm
+  const int* outer = K_.outerIndexPtr();
+  const int* rows = K_.innerIndexPtr();
+  for (Eigen::Index i = 0; i < GmT.cols(); ++i)
+    for (Eigen::SparseMatrix<double>::InnerIterator b(GmT, i); b; ++b)
+      for (Eigen::SparseMatrix<double>::InnerIterator a(GmT, i); a; ++a) {
+        const int* end = rows + outer[b.row() + 1];
+        const int* row = std::lower_bound(rows + outer[b.row()], end, int(a.row()));
+        if (row == end || *row != a.row()) {
+          springs_in_pattern_ = false;
+          spring_entries_.clear();
+          return;
+        }
+        spring_entries_.push_back({int(row - rows), int(i), a.value() * b.value()});
+      }
 }
 
 // D = shift factor * |S_ii| of the last condensed S (scaled per point: S grows with the ring's

@@ -73,6 +73,8 @@ class DieModel final : public CoupledParticipant {
   double relativeNorm(const Eigen::VectorXd& R) const;
   void factorize(const Eigen::SparseMatrix<double>& K, const std::string& context);
   Eigen::VectorXd interfaceShift() const;
+  void addInterfaceSprings();
+  void listInterfaceSprings();
   void recoverIncrement(const Eigen::VectorXd& interface_increment);
   CondensedSystem condenseTangent(const std::string& context);
 
@@ -100,6 +102,13 @@ class DieModel final : public CoupledParticipant {
   Eigen::MatrixXd Y_, S_, Sp_;           // Y' = K'^-1 Gm^T, S, S' = S + D (condenseTangent())
   Eigen::VectorXd shift_;                // D, empty: none
   Eigen::SparseMatrix<double> shifted_;  // K' = K + Gm^T D Gm
+  struct SpringEntry {
+    int position;        // in K's value array
+    int row;             // interface DOF i
+    double coefficient;  // Gm_ia Gm_ib
+  };
+  std::vector<SpringEntry> spring_entries_;
+  bool springs_in_pattern_ = true;
   double stroke_increment_ = 0;
   bool condensed_ = false, recovered_ = false;
   bool indefinite_tangent_ = false;

@@ -99,32 +99,41 @@ TEST(DieModel, CondensationThenRecoveryReproducesTheFullSolve) {
 // unshifted (Gm K^-1 Gm^T)^-1 and S Gm K^-1 f (Woodbury). Two dies, shift 0 and 1, take the
 // same five increments; at the sixth their S, g and recovered du agree to 1e-10 relative, the
 // rounding of two factorisations of matrices with condition ~1e6 (the penalties).
+// Both ways of adding the springs: background cells (a sparse sum) and nodal integration (into
+// K's own pattern, the scenes' case).
 TEST(DieModel, InterfaceShiftLeavesTheCondensedSystemUnchanged) {
-  SceneParameters plain = sceneA(12, 10), shifted = plain;
-  plain.die->interface_shift = 0.0;
-  shifted.die->interface_shift = 1.0;
-  plain.die->wall_surface_depth = shifted.die->wall_surface_depth = 10.0;
-  DieModel a(plain), b(shifted);
-  for (int k = 1; k <= 6; ++k) {
-    IncrementLoad load;
-    load.increment = k;
-    load.stroke_increment = 0.2;
-    const CondensedSystem sa = a.condense(load), sb = b.condense(load);
-    const double eS = (sa.S - sb.S).norm() / sa.S.norm(), eg = (sa.g - sb.g).norm() / sa.g.norm();
-    const Eigen::VectorXd d = plateAnswer(sa, 1e3);
-    a.recover(d);
-    b.recover(d);
-    const double eu =
-        (a.trialNodalIncrement() - b.trialNodalIncrement()).norm() / a.trialNodalIncrement().norm();
-    if (k == 6)
-      std::printf(
-          "[ measured ] shifted vs plain condensation, increment 6: S %.2e, g %.2e, du %.2e\n", eS,
-          eg, eu);
-    EXPECT_LT(eS, 1e-10) << "increment " << k;
-    EXPECT_LT(eg, 1e-10) << "increment " << k;
-    EXPECT_LT(eu, 1e-10) << "increment " << k;
-    a.commit(1.0);
-    b.commit(1.0);
+  for (const DieIntegration integration :
+       {DieIntegration::BackgroundCells, DieIntegration::StabilizedNodal}) {
+    SceneParameters plain = sceneA(12, 10);
+    plain.die->meshfree.integration = integration;
+    plain.die->meshfree.nodal_stabilization = 1.5;
+    SceneParameters shifted = plain;
+    plain.die->interface_shift = 0.0;
+    shifted.die->interface_shift = 1.0;
+    plain.die->wall_surface_depth = shifted.die->wall_surface_depth = 10.0;
+    DieModel a(plain), b(shifted);
+    for (int k = 1; k <= 6; ++k) {
+      IncrementLoad load;
+      load.increment = k;
+      load.stroke_increment = 0.2;
+      const CondensedSystem sa = a.condense(load), sb = b.condense(load);
+      const double eS = (sa.S - sb.S).norm() / sa.S.norm(), eg = (sa.g - sb.g).norm() / sa.g.norm();
+      const Eigen::VectorXd d = plateAnswer(sa, 1e3);
+      a.recover(d);
+      b.recover(d);
+      const double eu = (a.trialNodalIncrement() - b.trialNodalIncrement()).norm() /
+                        a.trialNodalIncrement().norm();
+      if (k == 6)
+        std::printf(
+            "[ measured ] shifted vs plain condensation (%s), increment 6: S %.2e, "
+            "g %.2e, du %.2e\n",
+            integration == DieIntegration::StabilizedNodal ? "nodal" : "cells", eS, eg, eu);
+      EXPECT_LT(eS, 1e-10) << "increment " << k;
+      EXPECT_LT(eg, 1e-10) << "increment " << k;
+      EXPECT_LT(eu, 1e-10) << "increment " << k;
+      a.commit(1.0);
+      b.commit(1.0);
+    }
   }
 }
 
