@@ -20,7 +20,10 @@ const char* const kChecks[] = {
     // it, corrections kept, whether all were undone and whether because a participant could not
     // apply one (diverged), its time.
     "residual_norm.committed", "equilibrium.corrections", "equilibrium.reverted",
-    "equilibrium.diverged", "seconds.equilibrium"};
+    "equilibrium.diverged", "seconds.equilibrium",
+    // 1 while the die factorises by LDL^T (or LU): its tangent, springs included, was found
+    // indefinite (Cholesky is retried every 50 increments, DieModel::factorize).
+    "die_indefinite_tangent"};
 }
 
 HistoryWriter::HistoryWriter(const std::string& path) : file_(path), path_(path) {

@@ -46,7 +46,7 @@ class FlexdieRun(unittest.TestCase):
                           "seconds.interface_solve", "seconds.coupler_waiting",
                           "residual_norm.committed", "equilibrium.corrections",
                           "equilibrium.reverted", "equilibrium.diverged",
-                          "seconds.equilibrium"])
+                          "seconds.equilibrium", "die_indefinite_tangent"])
         self.assertEqual(history[0]["h"], "")  # the stand-in has no bulge height
         record = json.load(open(os.path.join(out, "run.json")))
         self.assertTrue(record["completed"])
