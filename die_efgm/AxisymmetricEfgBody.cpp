@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <future>
 #include <numbers>
 #include <sstream>
@@ -39,6 +40,16 @@ struct AxisymmetricEfgBody::PointKinematics {
 namespace {
 
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
+
+// work(half, begin, end) on the two fixed halves [0, n/2) and [n/2, n) of the cells, the second
+// on its own thread; results are combined by the caller in a fixed order, so they do not depend
+// on the machine. An exception of either half reaches the caller (the future joins first).
+void onTwoHalves(size_t n, const std::function<void(int, size_t, size_t)>& work) {
+  const size_t half = n / 2;
+  std::future<void> second = std::async(std::launch::async, [&] { work(1, half, n); });
+  work(0, 0, half);
+  second.get();
+}
 
 std::string pointName(int q, const MaterialPoint& p) {
   std::ostringstream s;
@@ -395,15 +406,12 @@ void AxisymmetricEfgBody::addStabilization(const Cell& cell, int q, Eigen::Matri
 // The penalty part, constant (reference shape values), is added from penalty_values_.
 const Eigen::SparseMatrix<double>& AxisymmetricEfgBody::assembleTangent(long increment) {
   if (!pattern_built_) buildPattern();
-  const size_t half = cells_.size() / 2;
   second_half_values_.assign(size_t(K_.nonZeros()), 0.0);
-  std::future<void> second = std::async(std::launch::async, [&] {
-    assembleCells(half, cells_.size(), second_half_values_.data(), increment);
-  });
   double* values = K_.valuePtr();
   std::copy(penalty_values_.begin(), penalty_values_.end(), values);
-  assembleCells(0, half, values, increment);
-  second.get();
+  onTwoHalves(cells_.size(), [&](int half, size_t begin, size_t end) {
+    assembleCells(begin, end, half == 0 ? values : second_half_values_.data(), increment);
+  });
   for (size_t i = 0; i < second_half_values_.size(); ++i) values[i] += second_half_values_[i];
   return K_;
 }
@@ -466,9 +474,15 @@ void AxisymmetricEfgBody::assembleCells(size_t begin, size_t end, double* values
 // f = sum_q Bbar^T s dv = sum_q [B^T s + (bbar - b) tr(s)/3] dv, bbar the cell mean of b.
 Eigen::VectorXd AxisymmetricEfgBody::internalForce() const {
   Eigen::VectorXd f = Eigen::VectorXd::Zero(dofCount());
+  addInternalForce(0, cells_.size(), f);
+  return f + stabilization_force_;
+}
+
+void AxisymmetricEfgBody::addInternalForce(size_t begin, size_t end, Eigen::VectorXd& f) const {
   PointKinematics k;
   Eigen::MatrixXd B;
-  for (const Cell& cell : cells_) {
+  for (size_t c = begin; c < end; ++c) {
+    const Cell& cell = cells_[c];
     const int nd = int(cell.dofs.size());
     Eigen::VectorXd fcell = Eigen::VectorXd::Zero(nd), bbar = Eigen::VectorXd::Zero(nd);
     double volume = 0, pressure_volume = 0;
@@ -486,7 +500,6 @@ Eigen::VectorXd AxisymmetricEfgBody::internalForce() const {
     if (meshfree_.volumetric_projection) fcell += bbar * (pressure_volume / volume);
     for (int a = 0; a < nd; ++a) f(cell.dofs[a]) += fcell(a);
   }
-  return f + stabilization_force_;
 }
 
 Eigen::VectorXd AxisymmetricEfgBody::penaltyForce(

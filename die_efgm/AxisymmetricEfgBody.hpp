@@ -178,6 +178,7 @@ class AxisymmetricEfgBody {
   void addStabilization(const Cell& cell, int q, Eigen::MatrixXd& both) const;
   Eigen::Matrix4d materialTangent(const MaterialPoint& point, double cell_jacobian) const;
   void assembleCells(size_t begin, size_t end, double* values, long increment) const;
+  void addInternalForce(size_t begin, size_t end, Eigen::VectorXd& f) const;
   // Into `values`, K's value array: by search in the pattern, or through cell.positions.
   void scatterAdd(const std::vector<int>& dofs, const Eigen::MatrixXd& block, double* values) const;
   void scatterCell(const Cell& cell, const Eigen::MatrixXd& Kcell, double* values) const;
