@@ -145,9 +145,9 @@ CondensedSystem DieModel::condense(const IncrementLoad& load) {
 // K itself, whose top face is free, turns indefinite under the die's pressure (the rotational
 // modes' geometric stiffness -p); K' stays positive definite while S + D does and the interior
 // (Gm du = 0) is stable, so it is factorised by supernodal Cholesky, backward stable, instead of
-// LDL^T without pivoting: scene A reaches h = 30 with no indefinite factorisation left, and the
-// condensation (supernodal, OpenBLAS) takes 12 ms per increment against 23
-// (docs/validation-coupled.md).
+// LDL^T without pivoting: no increment of scene A (1115) or B (3556) needs LDL^T, and scene A's
+// condensation (supernodal, OpenBLAS) takes 7.6 ms per increment against 23 ms before
+// (docs/validation-coupled.md, "Speed").
 CondensedSystem DieModel::condenseTangent(const std::string& context) {
   const auto assembly_start = std::chrono::steady_clock::now();
   K_ = body_->assembleTangent(increment_);

@@ -80,8 +80,11 @@ class KilledParticipant(unittest.TestCase):
         kept = rows(history)
         self.assertGreaterEqual(kept, 20)
         with open(history) as f:
-            last = f.read().splitlines()[-1]
-        self.assertEqual(len(last.split(",")), 34, "the last history row is complete")
+            lines = f.read().splitlines()
+        # As many fields as the header (the stand-in's rows have no quoted commas).
+        self.assertEqual(len(lines[-1].split(",")), len(lines[0].split(",")),
+                         "the last history row is complete")
+        self.assertEqual(len(lines[0].split(",")), 35)
         print(f"killed {victim}: coupler exited after {elapsed:.2f} s, history kept {kept} rows")
 
     def test_killing_the_cpp_participant_stops_the_run(self):
