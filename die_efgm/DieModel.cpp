@@ -199,8 +199,12 @@ CondensedSystem DieModel::condenseTangent(const std::string& context) {
 // node's smoothed-gradient support), the entries D_i Gm_ia Gm_ib are listed once and added to
 // K's values each increment; otherwise (background cells on a coarse cloud) by a sparse sum.
 void DieModel::addInterfaceSprings() {
-  if (springs_in_pattern_ && (spring_entries_.empty() || shifted_.nonZeros() != K_.nonZeros()))
-    listInterfaceSprings();
+  const bool same_pattern =
+      shifted_.nonZeros() == K_.nonZeros() && shifted_.outerSize() == K_.outerSize() &&
+      std::equal(K_.outerIndexPtr(), K_.outerIndexPtr() + K_.outerSize() + 1,
+                 shifted_.outerIndexPtr()) &&
+      std::equal(K_.innerIndexPtr(), K_.innerIndexPtr() + K_.nonZeros(), shifted_.innerIndexPtr());
+  if (springs_in_pattern_ && (spring_entries_.empty() || !same_pattern)) listInterfaceSprings();
   if (!springs_in_pattern_) {
     const Eigen::SparseMatrix<double> springs = Gm_.transpose() * shift_.asDiagonal() * Gm_;
     shifted_ = K_ + springs;
@@ -236,7 +240,7 @@ void DieModel::listInterfaceSprings() {
 // unstressed K is positive definite) or with a shift factor of 0.
 Eigen::VectorXd DieModel::interfaceShift() const {
   const double beta = parameters_.interface_shift;
-  if (!(beta > 0) || S_.rows() != Gm_.rows()) return {};
+  if (!(beta > 0) || Gm_.rows() == 0 || S_.rows() != Gm_.rows()) return {};
   const Eigen::VectorXd diagonal = S_.diagonal().cwiseAbs();
   const double floor = 1e-3 * diagonal.maxCoeff();
   if (!(floor > 0) || !diagonal.allFinite()) return {};

@@ -97,8 +97,8 @@ TEST(DieModel, CondensationThenRecoveryReproducesTheFullSolve) {
 // The springs D on the interface points (die { interface_shift }) change the factorised matrix,
 // K' = K + Gm^T D Gm, not the condensed system: S = S' - D and g = S' Gm K'^-1 f equal the
 // unshifted (Gm K^-1 Gm^T)^-1 and S Gm K^-1 f (Woodbury). Two dies, shift 0 and 1, take the
-// same five increments; at the sixth their S, g and recovered du agree to 1e-10 relative, the
-// rounding of two factorisations of matrices with condition ~1e6 (the penalties).
+// same six increments, each followed by one equilibrium correction; S, g, the recovered du and
+// the correction's g_c agree to 1e-10 relative, the correction's du to cond_1(K) eps (below).
 // Both ways of adding the springs: background cells (a sparse sum) and nodal integration (into
 // K's own pattern, the scenes' case).
 TEST(DieModel, InterfaceShiftLeavesTheCondensedSystemUnchanged) {
@@ -133,6 +133,29 @@ TEST(DieModel, InterfaceShiftLeavesTheCondensedSystemUnchanged) {
       EXPECT_LT(eu, 1e-10) << "increment " << k;
       a.commit(1.0);
       b.commit(1.0);
+      // The equilibrium correction with the same factorisation: g_c and the applied du.
+      const CorrectionSystem ca = a.condenseCorrection(), cb = b.condenseCorrection();
+      const double ec = (ca.g - cb.g).norm() / ca.g.norm();
+      CondensedSystem correction = sa;
+      correction.g = ca.g;
+      const Eigen::VectorXd dc = plateAnswer(correction, 1e3);
+      a.applyCorrection(dc);
+      b.applyCorrection(dc);
+      const double ecu = (a.trialNodalIncrement() - b.trialNodalIncrement()).norm() /
+                         a.trialNodalIncrement().norm();
+      const double condition =
+          1.0 / Eigen::PartialPivLU<Eigen::MatrixXd>(Eigen::MatrixXd(a.stiffness())).rcond();
+      if (k == 6)
+        std::printf(
+            "[ measured ] the same for the equilibrium correction: g_c %.2e, du %.2e, "
+            "cond_1(K) %.2e\n",
+            ec, ecu, condition);
+      EXPECT_LT(ec, 1e-10) << "increment " << k;
+      // The correction du solves for the committed state's small out-of-balance force; its
+      // agreement is bounded by the forward error cond(K) eps of two backward-stable solves
+      // (cond_1(K) 1.2-1.5e8 here, so 1.3-1.7e-8; measured 3e-11 and 1.2e-10). An error in the
+      // spring algebra gives O(1).
+      EXPECT_LT(ecu, condition * std::numeric_limits<double>::epsilon()) << "increment " << k;
     }
   }
 }
