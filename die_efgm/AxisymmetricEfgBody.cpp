@@ -89,7 +89,6 @@ AxisymmetricEfgBody::AxisymmetricEfgBody(const RectangleDomain& domain, int node
                                                axisymmetric());
     for (const NodalIntegrationPoint& q : quadrature.points()) {
       addPoint(q.X, int(points_.size()), q.area).shape = q.shape;
-      subcells_.push_back(q.subcells);
       // sum_s w_s (G_s - G_L)^T (G_s - G_L): reference quantities, the same every increment.
       const Eigen::Index n = Eigen::Index(q.shape.nodes.size());
       Eigen::MatrixXd gram = Eigen::MatrixXd::Zero(n, n);
@@ -475,15 +474,9 @@ void AxisymmetricEfgBody::assembleCells(size_t begin, size_t end, double* values
 // f = sum_q Bbar^T s dv = sum_q [B^T s + (bbar - b) tr(s)/3] dv, bbar the cell mean of b.
 Eigen::VectorXd AxisymmetricEfgBody::internalForce() const {
   Eigen::VectorXd f = Eigen::VectorXd::Zero(dofCount());
-  addInternalForce(0, cells_.size(), f);
-  return f + stabilization_force_;
-}
-
-void AxisymmetricEfgBody::addInternalForce(size_t begin, size_t end, Eigen::VectorXd& f) const {
   PointKinematics k;
   Eigen::MatrixXd B;
-  for (size_t c = begin; c < end; ++c) {
-    const Cell& cell = cells_[c];
+  for (const Cell& cell : cells_) {
     const int nd = int(cell.dofs.size());
     Eigen::VectorXd fcell = Eigen::VectorXd::Zero(nd), bbar = Eigen::VectorXd::Zero(nd);
     double volume = 0, pressure_volume = 0;
@@ -501,6 +494,7 @@ void AxisymmetricEfgBody::addInternalForce(size_t begin, size_t end, Eigen::Vect
     if (meshfree_.volumetric_projection) fcell += bbar * (pressure_volume / volume);
     for (int a = 0; a < nd; ++a) f(cell.dofs[a]) += fcell(a);
   }
+  return f + stabilization_force_;
 }
 
 Eigen::VectorXd AxisymmetricEfgBody::penaltyForce(
@@ -636,7 +630,7 @@ void AxisymmetricEfgBody::commitIncrement(const Eigen::VectorXd& du, long increm
                                                                : " turned inside out (J <= 0)") +
                                " in increment " + std::to_string(increment));
   }
-  for (size_t q = 0; q < subcells_.size() && meshfree_.nodal_stabilization > 0; ++q) {
+  for (size_t q = 0; q < stabilization_gram_.size() && meshfree_.nodal_stabilization > 0; ++q) {
     const ShapeValues& shape = points_[q].shape;
     Eigen::Matrix2Xd dU(2, shape.nodes.size());  // rows u_r, u_z over the point's nodes
     for (size_t a = 0; a < shape.nodes.size(); ++a)

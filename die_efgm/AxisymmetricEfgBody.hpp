@@ -178,7 +178,6 @@ class AxisymmetricEfgBody {
   void addStabilization(const Cell& cell, int q, Eigen::MatrixXd& both) const;
   Eigen::Matrix4d materialTangent(const MaterialPoint& point, double cell_jacobian) const;
   void assembleCells(size_t begin, size_t end, double* values, long increment) const;
-  void addInternalForce(size_t begin, size_t end, Eigen::VectorXd& f) const;
   // Into `values`, K's value array: by search in the pattern, or through cell.positions.
   void scatterAdd(const std::vector<int>& dofs, const Eigen::MatrixXd& block, double* values) const;
   void scatterCell(const Cell& cell, const Eigen::MatrixXd& Kcell, double* values) const;
@@ -195,9 +194,9 @@ class AxisymmetricEfgBody {
   std::optional<MooneyRivlin> mooney_rivlin_;
   std::vector<MaterialPoint> points_;
   std::vector<Cell> cells_;
-  std::vector<std::vector<SmoothingSubcell>> subcells_;  // per point (nodal integration)
-  std::vector<Eigen::MatrixXd> stabilization_gram_;      // sum_s w_s D_s^T D_s, per point
-  Eigen::VectorXd stabilization_force_;                  // accumulated c K_s du
+  // Per point (nodal integration): sum_s w_s D_s^T D_s of its sub-cells.
+  std::vector<Eigen::MatrixXd> stabilization_gram_;
+  Eigen::VectorXd stabilization_force_;  // accumulated c K_s du
   std::vector<PenaltyConstraint> penalties_;
   Eigen::SparseMatrix<double> K_;
   std::vector<double> penalty_values_;      // the penalty part of K's values (buildPattern)

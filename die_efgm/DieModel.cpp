@@ -199,13 +199,16 @@ CondensedSystem DieModel::condenseTangent(const std::string& context) {
 // node's smoothed-gradient support), the entries D_i Gm_ia Gm_ib are listed once and added to
 // K's values each increment; otherwise (background cells on a coarse cloud) by a sparse sum.
 void DieModel::addInterfaceSprings() {
-  const bool same_pattern =
-      shifted_.nonZeros() == K_.nonZeros() && shifted_.outerSize() == K_.outerSize() &&
-      std::equal(K_.outerIndexPtr(), K_.outerIndexPtr() + K_.outerSize() + 1,
-                 shifted_.outerIndexPtr()) &&
-      std::equal(K_.innerIndexPtr(), K_.innerIndexPtr() + K_.nonZeros(), shifted_.innerIndexPtr());
-  if (springs_in_pattern_ && (spring_entries_.empty() || !same_pattern)) listInterfaceSprings();
-  if (!springs_in_pattern_) {
+  if (springs_in_pattern_) {
+    const bool same_pattern =
+        shifted_.nonZeros() == K_.nonZeros() && shifted_.outerSize() == K_.outerSize() &&
+        std::equal(K_.outerIndexPtr(), K_.outerIndexPtr() + K_.outerSize() + 1,
+                   shifted_.outerIndexPtr()) &&
+        std::equal(K_.innerIndexPtr(), K_.innerIndexPtr() + K_.nonZeros(),
+                   shifted_.innerIndexPtr());
+    if (spring_entries_.empty() || !same_pattern) listInterfaceSprings();
+  }
+  if (!springs_in_pattern_) {  // set by listInterfaceSprings()
     const Eigen::SparseMatrix<double> springs = Gm_.transpose() * shift_.asDiagonal() * Gm_;
     shifted_ = K_ + springs;
     return;

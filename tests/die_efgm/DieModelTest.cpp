@@ -46,7 +46,7 @@ void advance(DieModel& die, int increments, double stroke_increment, bool print 
 
 TEST(DieModel, CondensationThenRecoveryReproducesTheFullSolve) {
   // The top face alone, and with the wall-face points less than 10 mm below the top corner.
-  for (const auto [perturbation, wall_depth] :
+  for (const auto& [perturbation, wall_depth] :
        {std::pair{0.0, 0.0}, std::pair{0.3, 0.0}, std::pair{0.0, 10.0}, std::pair{0.3, 10.0}}) {
     SceneParameters scene = sceneA(12, 10);
     scene.die->perturbation.fraction = perturbation;
