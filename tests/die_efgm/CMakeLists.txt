@@ -14,5 +14,7 @@ gtest_discover_tests(test_die_efgm TEST_PREFIX "die." DISCOVERY_TIMEOUT 30)
 
 if(TARGET benchmark::benchmark)
   add_executable(bench_die_efgm DieBenchmark.cpp)
-  target_link_libraries(bench_die_efgm PRIVATE flexdie_die_efgm benchmark::benchmark SuiteSparse::SuiteSparse)
+  target_link_libraries(bench_die_efgm PRIVATE flexdie_die_efgm flexdie_protocol benchmark::benchmark
+    SuiteSparse::SuiteSparse)
+  target_compile_definitions(bench_die_efgm PRIVATE FLEXDIE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()

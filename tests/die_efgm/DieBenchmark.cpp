@@ -10,12 +10,15 @@
 #include "base/SparseSolver.hpp"
 #include "die_efgm/BackgroundCellQuadrature.hpp"
 #include "die_efgm/DieModel.hpp"
+#include "protocol/SceneLoader.hpp"
 #include "tests/die_efgm/DieTestScenes.hpp"
 
 namespace flexdie {
 namespace {
 
-SceneParameters sceneA(int nr, int nz) { return test::sceneADie(nr, nz); }
+SceneParameters sceneA(int nr, int nz) {
+  return test::sceneADie(nr, nz);
+}
 
 int radial(const benchmark::State& state) {
   return int(state.range(0));
@@ -117,6 +120,44 @@ void WholeIncrement(benchmark::State& state) {
   }
   state.counters["nodes"] = radial(state) * axial(state);
 }
+
+// Scene A's own die, read from cases/al1060_elastic_die.textproto (stabilized nodal integration,
+// Mooney-Rivlin, interface springs: what the coupled run factorises), after 40 increments of a
+// rigid plate to a stroke of 2 mm (pressure and springs in place). One increment: condense (K,
+// K', factorisation, the interface compliance), a plate answer, recover, commit. The coupled
+// run's die takes more per increment (two equilibrium corrections on some; run.json phases).
+struct SceneADie {
+  SceneADie() : die(loadScene(FLEXDIE_SOURCE_DIR "/cases/al1060_elastic_die.textproto")) {
+    for (int k = 0; k < 40; ++k) step(0.05);
+  }
+  void step(double stroke) {
+    IncrementLoad load;
+    load.increment = ++increment;
+    load.stroke_increment = stroke;
+    const CondensedSystem system = die.condense(load);
+    benchmark::DoNotOptimize(die.recover(test::plateAnswer(system, 1e3)));
+    die.commit(1.0);
+  }
+  DieModel die;
+  long increment = 0;
+};
+
+void SceneAIncrement(benchmark::State& state) {
+  SceneADie a;
+  for (auto _ : state) a.step(1e-4);
+  state.counters["dofs"] = double(a.die.stiffness().rows());
+}
+
+void SceneACondense(benchmark::State& state) {
+  SceneADie a;
+  IncrementLoad load;
+  load.increment = a.increment + 1;
+  load.stroke_increment = 1e-4;
+  for (auto _ : state) benchmark::DoNotOptimize(a.die.condense(load));
+}
+
+BENCHMARK(SceneAIncrement)->Unit(benchmark::kMillisecond);
+BENCHMARK(SceneACondense)->Unit(benchmark::kMillisecond);
 
 BENCHMARK(ShapeFunctions)->Arg(24)->Arg(96)->Unit(benchmark::kMillisecond);
 BENCHMARK(Assembly)->Arg(24)->Arg(96)->Unit(benchmark::kMillisecond);
