@@ -4,6 +4,7 @@ add_library(flexdie_base
   GaussLegendreRule.cpp
   ProcessMemory.cpp
   SparseSolver.cpp
+  SupernodalCholesky.cpp
   VtkPolyData.cpp
 )
 target_include_directories(flexdie_base PUBLIC ${PROJECT_SOURCE_DIR})

@@ -7,20 +7,21 @@
 #include <vector>
 
 #include "base/Error.hpp"
+#include "base/SupernodalCholesky.hpp"
 
 namespace flexdie {
 
 // CHOLMOD as LL^T, so that a matrix that is not positive definite fails instead of yielding
-// an indefinite LDL^T: simplicial up to 300 unknowns, supernodal above, where its dense BLAS
-// kernels (OpenBLAS, installed by ./flexdie) win: scene A's die (912 unknowns, 2.0e7 flops)
-// factorises in 8.1 ms against 11.8 and solves its 56 interface columns in 1.8 ms against 6.5;
-// at 240 unknowns the two are even (best of 30, tests/die_efgm/DieBenchmark.cpp NumericOnly).
-// With the reference BLAS supernodal is the slower one at every size here. The symbolic
-// analysis (ordering, elimination tree) is kept and reused while the sparsity pattern does not
-// change: a die or sheet refactorised every increment pays only for the numeric factorisation.
+// an indefinite LDL^T: simplicial up to 300 unknowns (Eigen's wrapper), supernodal above
+// (SupernodalCholesky, on the pre-permuted lower triangle), where its dense BLAS kernels
+// (OpenBLAS, installed by ./flexdie) win: scene A's die (912 unknowns, 2.0e7 flops) factorises
+// in 8.1 ms against 11.8 and solves its 56 interface columns in 1.8 ms against 6.5; at 240
+// unknowns the two are even (best of 30, tests/die_efgm/DieBenchmark.cpp NumericOnly). With the
+// reference BLAS supernodal is the slower one at every size here. The symbolic analysis
+// (ordering, elimination tree) is kept and reused while the sparsity pattern does not change:
+// a die or sheet refactorised every increment pays only for the numeric factorisation.
 struct SparseSolver::Backend {
-  // The upper triangle: CHOLMOD's supernodal factorisation works on it directly (with the lower
-  // one it first transposes the matrix, 1.5 ms of the die's 6.7 ms).
+  std::unique_ptr<SupernodalCholesky> supernodal;
   std::optional<Eigen::CholmodDecomposition<Eigen::SparseMatrix<double>, Eigen::Upper>> cholmod;
   std::optional<Eigen::UmfPackLU<Eigen::SparseMatrix<double>>> umfpack;
   std::vector<Eigen::SparseMatrix<double>::StorageIndex> outer, inner;  // analysed pattern
@@ -37,6 +38,17 @@ struct SparseSolver::Backend {
     outer.assign(m.outerIndexPtr(), m.outerIndexPtr() + m.outerSize() + 1);
     inner.assign(m.innerIndexPtr(), m.innerIndexPtr() + m.nonZeros());
   }
+  bool ready(Symmetry symmetry) const {
+    if (symmetry == Symmetry::General) return umfpack.has_value();
+    return supernodal || cholmod.has_value();
+  }
+  void reset() {
+    supernodal.reset();
+    cholmod.reset();
+    umfpack.reset();
+    outer.clear();
+    inner.clear();
+  }
 };
 
 SparseSolver::SparseSolver() : backend_(std::make_unique<Backend>()) {}
@@ -47,55 +59,54 @@ SparseSolver& SparseSolver::operator=(SparseSolver&&) noexcept = default;
 void SparseSolver::factorize(const Eigen::SparseMatrix<double>& input, Symmetry symmetry,
                              const std::string& context) {
   FLEXDIE_ASSERT(input.rows() == input.cols(), "factorize needs a square matrix: " + context);
+  const bool supernodal = symmetry == Symmetry::SymmetricPositiveDefinite && input.rows() > 300;
   Eigen::SparseMatrix<double>& matrix = backend_->matrix;
-  matrix = input;
-  matrix.makeCompressed();
-  const bool reuse = size_ == matrix.rows() && symmetry_ == symmetry &&
-                     backend_->samePattern(matrix) &&
-                     (symmetry == Symmetry::General ? backend_->umfpack.has_value()
-                                                    : backend_->cholmod.has_value());
-  size_ = matrix.rows();
+  if (!supernodal || !input.isCompressed()) {
+    matrix = input;
+    matrix.makeCompressed();
+  }
+  const Eigen::SparseMatrix<double>& A = supernodal && input.isCompressed() ? input : matrix;
+  const bool reuse = size_ == A.rows() && symmetry_ == symmetry && backend_->samePattern(A) &&
+                     backend_->ready(symmetry);
+  size_ = A.rows();
   symmetry_ = symmetry;
   context_ = context;
-  if (!reuse) {
-    backend_->cholmod.reset();
-    backend_->umfpack.reset();
-    backend_->outer.clear();
-    backend_->inner.clear();
-  }
+  if (!reuse) backend_->reset();
   if (size_ == 0) return;
-  if (symmetry != Symmetry::General) {
+  const std::string failed = "CHOLMOD factorisation failed (matrix not positive definite) for " +
+                             context + " (" + std::to_string(size_) + " unknowns)";
+  if (supernodal) {
+    if (!reuse) {
+      backend_->supernodal = std::make_unique<SupernodalCholesky>();
+      if (!backend_->supernodal->analyze(A))
+        throw NumericalBreakdown("CHOLMOD analysis failed for " + context);
+      backend_->remember(A);
+    }
+    if (!backend_->supernodal->factorize(A)) throw NumericalBreakdown(failed);
+  } else if (symmetry != Symmetry::General) {
     if (!reuse) {
       auto& llt = backend_->cholmod.emplace();
       llt.cholmod().print = 0;  // failures are reported below, not printed by CHOLMOD
       llt.setMode(symmetry == Symmetry::SymmetricIndefinite ? Eigen::CholmodLDLt
-                  : size_ <= 300                            ? Eigen::CholmodSimplicialLLt
-                                                            : Eigen::CholmodSupernodalLLt);
-      // Relaxed supernodes, 8 times CHOLMOD's default column counts (4, 16, 48) with its
-      // default fractions of explicit zeros: fewer, larger dense blocks for BLAS. The die's
-      // factorisation: 5.2 -> 3.5-4.3 ms (best of 40, the default ordering).
-      llt.cholmod().nrelax[0] = 32;
-      llt.cholmod().nrelax[1] = 128;
-      llt.cholmod().nrelax[2] = 384;
-      llt.analyzePattern(matrix);
-      backend_->remember(matrix);
+                                                            : Eigen::CholmodSimplicialLLt);
+      llt.analyzePattern(A);
+      backend_->remember(A);
     }
-    backend_->cholmod->factorize(matrix);
+    backend_->cholmod->factorize(A);
     if (backend_->cholmod->info() != Eigen::Success ||
         (symmetry == Symmetry::SymmetricPositiveDefinite &&
          backend_->cholmod->cholmod().status != CHOLMOD_OK))
-      throw NumericalBreakdown("CHOLMOD factorisation failed (matrix not positive definite) for " +
-                               context + " (" + std::to_string(size_) + " unknowns)");
+      throw NumericalBreakdown(failed);
   } else {
     if (!reuse) {
       backend_->umfpack.emplace();
       // No iterative refinement in the solves: they serve many right-hand sides (the die's
       // interface columns), and the factorisation is accurate enough (checked by the callers).
       backend_->umfpack->umfpackControl()(UMFPACK_IRSTEP) = 0;
-      backend_->umfpack->analyzePattern(matrix);
-      backend_->remember(matrix);
+      backend_->umfpack->analyzePattern(A);
+      backend_->remember(A);
     }
-    backend_->umfpack->factorize(matrix);
+    backend_->umfpack->factorize(A);
     if (backend_->umfpack->info() != Eigen::Success)
       throw NumericalBreakdown("UMFPACK factorisation failed (singular matrix) for " + context +
                                " (" + std::to_string(size_) + " unknowns)");
@@ -105,8 +116,9 @@ void SparseSolver::factorize(const Eigen::SparseMatrix<double>& input, Symmetry 
 Eigen::MatrixXd SparseSolver::solve(const Eigen::MatrixXd& rhs) const {
   FLEXDIE_ASSERT(rhs.rows() == size_, "right-hand side size differs from the matrix: " + context_);
   if (size_ == 0) return Eigen::MatrixXd(0, rhs.cols());
-  Eigen::MatrixXd x = backend_->cholmod ? Eigen::MatrixXd(backend_->cholmod->solve(rhs))
-                                        : Eigen::MatrixXd(backend_->umfpack->solve(rhs));
+  Eigen::MatrixXd x = backend_->supernodal ? backend_->supernodal->solve(rhs)
+                      : backend_->cholmod  ? Eigen::MatrixXd(backend_->cholmod->solve(rhs))
+                                           : Eigen::MatrixXd(backend_->umfpack->solve(rhs));
   if (!x.allFinite())
     throw NumericalBreakdown("sparse solve produced a non-finite value for " + context_);
   return x;
@@ -114,6 +126,20 @@ Eigen::MatrixXd SparseSolver::solve(const Eigen::MatrixXd& rhs) const {
 
 Eigen::VectorXd SparseSolver::solve(const Eigen::VectorXd& rhs) const {
   return solve(Eigen::MatrixXd(rhs)).col(0);
+}
+
+// Supernodal: W = L^-1 P B, B^T A^-1 B = W^T W (its lower triangle by a rank update, then
+// mirrored): one triangular solve per column instead of two, and symmetric by construction.
+Eigen::MatrixXd SparseSolver::compliance(const Eigen::SparseMatrix<double>& B) const {
+  FLEXDIE_ASSERT(B.rows() == size_, "compliance: B's rows differ from the matrix: " + context_);
+  if (!backend_->supernodal) return B.transpose() * solve(Eigen::MatrixXd(B));
+  const Eigen::MatrixXd W = backend_->supernodal->forwardSolve(B);
+  if (!W.allFinite())
+    throw NumericalBreakdown("sparse solve produced a non-finite value for " + context_);
+  Eigen::MatrixXd C = Eigen::MatrixXd::Zero(B.cols(), B.cols());
+  C.selfadjointView<Eigen::Lower>().rankUpdate(W.transpose());
+  C.triangularView<Eigen::StrictlyUpper>() = C.transpose();
+  return C;
 }
 
 const char* SparseSolver::backendName() const {

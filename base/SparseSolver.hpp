@@ -1,5 +1,6 @@
-// Sparse direct solver behind two calls, factorize and solve.
-//  - Symmetry::SymmetricPositiveDefinite: CHOLMOD supernodal Cholesky (via Eigen's CholmodSupport).
+// Sparse direct solver behind two calls, factorize and solve (and compliance, B^T A^-1 B).
+//  - Symmetry::SymmetricPositiveDefinite: CHOLMOD Cholesky, simplicial up to 300 unknowns (via
+//    Eigen's CholmodSupport), supernodal above (SupernodalCholesky).
 //  - Symmetry::SymmetricIndefinite: CHOLMOD simplicial LDL^T without pivoting (a symmetric
 //    matrix with a few negative eigenvalues, e.g. a stressed die's tangent); the caller checks
 //    the solve's residual and falls back to General if a tiny pivot spoiled it.
@@ -29,6 +30,9 @@ class SparseSolver {
                  const std::string& context);
   Eigen::MatrixXd solve(const Eigen::MatrixXd& rhs) const;
   Eigen::VectorXd solve(const Eigen::VectorXd& rhs) const;
+  // B^T A^-1 B, symmetric for a symmetric A: with a supernodal Cholesky A = P^T L L^T P as
+  // (L^-1 P B)^T (L^-1 P B), half the triangular solves of B^T (A^-1 B).
+  Eigen::MatrixXd compliance(const Eigen::SparseMatrix<double>& B) const;
 
   Eigen::Index size() const { return size_; }
   Symmetry symmetry() const { return symmetry_; }

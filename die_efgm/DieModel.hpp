@@ -9,11 +9,13 @@
 // increments d = Gm du of those points (Gm the MLS map from nodal parameters), so the G sent to
 // the coupler is the identity. With one CHOLMOD factorisation per increment of
 // K' = K + Gm^T D Gm (D >= 0 diagonal springs on the interface points, interfaceShift()):
-//   Y = K'^{-1} Gm^T,  u0 = K'^{-1} f,  S' = (Gm Y)^{-1},  S = S' - D,  d0 = Gm u0,  g = S' d0,
-// and after the coupler's answer d:  dlambda = S' (d - d0) - D d,  du = u0 + Y S' (d - d0),
-// which is K du = f + Gm^T dlambda, Gm du = d exactly (Woodbury); D = 0 gives the plain
-// S = (Gm K^{-1} Gm^T)^{-1}. dlambda is the interface force increment on the die; its sum
-// lambda is kept, so the out-of-balance force of the committed state,
+//   C = Gm K'^{-1} Gm^T,  u0 = K'^{-1} f,  S' = C^{-1},  S = S' - D,  d0 = Gm u0,  g = S' d0,
+// and after the coupler's answer d:  dlambda = S' (d - d0) - D d,  du = K'^{-1} (f + Gm^T S' (d -
+// d0)), which is K du = f + Gm^T dlambda, Gm du = d exactly (Woodbury); D = 0 gives the plain S =
+// (Gm K^{-1} Gm^T)^{-1}. With K' = P^T L L^T P, C = W^T W, W = L^{-1} P Gm^T: one triangular solve
+// per interface column (SparseSolver::compliance), and one full solve per recovery. dlambda is the
+// interface force increment on the die; its sum lambda is kept, so the out-of-balance force of the
+// committed state,
 //   R = f_penalty(u, targets) + Gm^T lambda - f_int(sigma),
 // enters the next increment's right-hand side f = R + (penalty target increments) (residual-force
 // correction of the static-explicit drift); |R| / |f_int| is reported as "residual_norm".
@@ -43,7 +45,7 @@ class DieModel final : public CoupledParticipant {
   Summary commit(double r_min) override;
   // Equilibrium iteration with this increment's factorisation: R = the out-of-balance force of
   // the current state, u0 = K'^-1 R, g_c = S' Gm u0; the correction d then as recover()'s
-  // dlambda = S' (d - Gm u0) - D d, du = u0 + Y S' (d - Gm u0), applied in full.
+  // dlambda = S' (d - Gm u0) - D d, du = K'^-1 (R + Gm^T S' (d - Gm u0)), applied in full.
   CorrectionSystem condenseCorrection() override;
   void applyCorrection(const Eigen::VectorXd& interface_correction) override;
   void revertCorrection() override;
@@ -99,7 +101,7 @@ class DieModel final : public CoupledParticipant {
   SparseSolver solver_;
   Eigen::SparseMatrix<double> K_;
   Eigen::VectorXd f_, u0_, d0_, du_, dlambda_;
-  Eigen::MatrixXd Y_, S_, Sp_;           // Y' = K'^-1 Gm^T, S, S' = S + D (condenseTangent())
+  Eigen::MatrixXd S_, Sp_;               // S, S' = S + D (condenseTangent())
   Eigen::VectorXd shift_;                // D, empty: none
   Eigen::SparseMatrix<double> shifted_;  // K' = K + Gm^T D Gm
   struct SpringEntry {
