@@ -21,6 +21,7 @@ find_package(cppzmq REQUIRED)
 find_package(GTest REQUIRED)
 find_package(benchmark QUIET)
 find_package(Threads REQUIRED)
+find_package(LAPACK REQUIRED)  # Debian liblapack-dev: OpenBLAS's LAPACK once libopenblas0-serial is in
 
 # SuiteSparse 5.12 (Debian 12) ships no CMake package config: find it by hand.
 find_path(SUITESPARSE_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)

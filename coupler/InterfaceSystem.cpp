@@ -1,10 +1,12 @@
 #include "coupler/InterfaceSystem.hpp"
 
+#include "base/DenseSolver.hpp"
 #include "base/Error.hpp"
 
 namespace flexdie {
 
-InterfaceSystem::InterfaceSystem(std::vector<std::string> roles, std::vector<CondensedSystem> blocks)
+InterfaceSystem::InterfaceSystem(std::vector<std::string> roles,
+                                 std::vector<CondensedSystem> blocks)
     : roles_(std::move(roles)), blocks_(std::move(blocks)) {
   FLEXDIE_ASSERT(roles_.size() == blocks_.size(), "one role per block");
   dof_offset_ = {0};
@@ -22,7 +24,8 @@ InterfaceSystem::InterfaceSystem(std::vector<std::string> roles, std::vector<Con
 Eigen::Matrix2Xd InterfaceSystem::points() const {
   Eigen::Matrix2Xd all(2, pointCount());
   for (std::size_t i = 0; i < blocks_.size(); ++i)
-    all.middleCols(point_offset_[i], blocks_[i].geometry.points.cols()) = blocks_[i].geometry.points;
+    all.middleCols(point_offset_[i], blocks_[i].geometry.points.cols()) =
+        blocks_[i].geometry.points;
   return all;
 }
 
@@ -54,40 +57,63 @@ Eigen::VectorXd InterfaceSystem::pointStiffness() const {
 }
 
 InterfaceSolution InterfaceSystem::solve(const ContactContribution& contact,
-                                         const std::string& context, bool estimate_condition) const {
+                                         const std::string& context, bool estimate_condition,
+                                         Eigen::Index dense_limit) const {
   const Eigen::Index n = dofCount(), m2 = 2 * pointCount();
   FLEXDIE_ASSERT(contact.K.rows() == m2 && contact.K.cols() == m2 && contact.f.size() == m2,
                  "contact contribution sized for another point set");
-  std::vector<Eigen::Triplet<double>> g_triplets, s_triplets;
+  std::vector<Eigen::Triplet<double>> g_triplets;
   Eigen::VectorXd rhs(n);
   bool symmetric = contact.symmetric;
   for (std::size_t i = 0; i < blocks_.size(); ++i) {
     const auto& b = blocks_[i];
     symmetric = symmetric && b.symmetric;
     rhs.segment(dof_offset_[i], b.g.size()) = b.g;
-    for (Eigen::Index r = 0; r < b.S.rows(); ++r)
-      for (Eigen::Index c = 0; c < b.S.cols(); ++c)
-        if (b.S(r, c) != 0.0) s_triplets.emplace_back(dof_offset_[i] + r, dof_offset_[i] + c, b.S(r, c));
     for (int k = 0; k < b.geometry.G.outerSize(); ++k)
       for (Eigen::SparseMatrix<double>::InnerIterator it(b.geometry.G, k); it; ++it)
-        g_triplets.emplace_back(2 * point_offset_[i] + it.row(), dof_offset_[i] + it.col(), it.value());
+        g_triplets.emplace_back(2 * point_offset_[i] + it.row(), dof_offset_[i] + it.col(),
+                                it.value());
   }
-  Eigen::SparseMatrix<double> G(m2, n), A(n, n);
+  Eigen::SparseMatrix<double> G(m2, n);
   G.setFromTriplets(g_triplets.begin(), g_triplets.end());
-  A.setFromTriplets(s_triplets.begin(), s_triplets.end());
-  A += Eigen::SparseMatrix<double>(G.transpose() * contact.K * G);
   rhs += G.transpose() * contact.f;
-
-  SparseSolver solver;
-  solver.factorize(A, symmetric ? Symmetry::SymmetricPositiveDefinite : Symmetry::General,
-                   "interface system, " + context);
-  const Eigen::VectorXd x = solver.solve(rhs);
-  const Eigen::VectorXd forces = contact.f - contact.K * (G * x);
+  const Eigen::SparseMatrix<double> GtKG = G.transpose() * contact.K * G;
+  const Symmetry symmetry = symmetric ? Symmetry::SymmetricPositiveDefinite : Symmetry::General;
 
   InterfaceSolution out;
-  out.backend = solver.backendName();
+  Eigen::VectorXd x;
+  Eigen::MatrixXd dense;  // A, when assembled dense
+  if (n <= dense_limit) {
+    dense = Eigen::MatrixXd(GtKG);
+    for (std::size_t i = 0; i < blocks_.size(); ++i) {
+      const Eigen::Index o = dof_offset_[i], ni = blocks_[i].S.rows();
+      dense.block(o, o, ni, ni) += blocks_[i].S;
+    }
+    DenseSolver solver;
+    solver.factorize(dense, symmetry, "interface system, " + context);
+    x = solver.solve(rhs);
+    out.backend = solver.backendName();
+  } else {
+    std::vector<Eigen::Triplet<double>> s_triplets;
+    for (std::size_t i = 0; i < blocks_.size(); ++i) {
+      const auto& S = blocks_[i].S;
+      for (Eigen::Index c = 0; c < S.cols(); ++c)
+        for (Eigen::Index r = 0; r < S.rows(); ++r)
+          if (S(r, c) != 0.0)
+            s_triplets.emplace_back(dof_offset_[i] + r, dof_offset_[i] + c, S(r, c));
+    }
+    Eigen::SparseMatrix<double> A(n, n);
+    A.setFromTriplets(s_triplets.begin(), s_triplets.end());
+    A += GtKG;
+    SparseSolver solver;
+    solver.factorize(A, symmetry, "interface system, " + context);
+    x = solver.solve(rhs);
+    out.backend = solver.backendName();
+    if (estimate_condition) dense = Eigen::MatrixXd(A);
+  }
+  const Eigen::VectorXd forces = contact.f - contact.K * (G * x);
   if (estimate_condition) {
-    const Eigen::PartialPivLU<Eigen::MatrixXd> lu{Eigen::MatrixXd(A)};
+    const Eigen::PartialPivLU<Eigen::MatrixXd> lu{dense};
     out.condition = 1.0 / lu.rcond();
   }
   out.point_displacements = G * x;

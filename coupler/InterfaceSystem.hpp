@@ -3,7 +3,12 @@
 // where S_i, g_i are participant i's condensed tangent and trial right-hand side on its
 // interface DOFs x_i, G_i maps x_i to the displacement increments of its interface points, and
 // Kc, fc are the contact (or tie) stiffness and force increment on the stacked point
-// displacements d = G x. Solved with CHOLMOD when every block is symmetric, UMFPACK otherwise.
+// displacements d = G x. Symmetric when every block and the contact are (no slip with friction),
+// then factorised by Cholesky, otherwise by LU. Up to kDenseLimit unknowns (scenes A and B: 153
+// and 211) A is assembled dense and factorised by LAPACK (DenseSolver): the S_i are dense, so
+// over half of A is non-zero, and UMFPACK spent most of its time on sparse bookkeeping (scene A:
+// 0.8 ms per solve against 0.2 ms, docs/validation-coupled.md, "Speed"). Above it, CHOLMOD or
+// UMFPACK (SparseSolver).
 #pragma once
 
 #include <string>
@@ -49,10 +54,14 @@ class InterfaceSystem {
   // diag(G_i S_i G_i^T) over all points (2M): the stiffness each point component sees [N/mm].
   Eigen::VectorXd pointStiffness() const;
 
+  static constexpr Eigen::Index kDenseLimit = 600;
+
   // (sum_i S_i + G^T E_c G) dx = sum_i g_i + G^T f_c. With `estimate_condition` the 1-norm
   // condition of the matrix is estimated too (a dense LU: O(n^3), for the coupling study).
+  // Dense (LAPACK) up to `dense_limit` unknowns, sparse (CHOLMOD / UMFPACK) above.
   InterfaceSolution solve(const ContactContribution& contact, const std::string& context,
-                          bool estimate_condition = false) const;
+                          bool estimate_condition = false,
+                          Eigen::Index dense_limit = kDenseLimit) const;
 
  private:
   std::vector<std::string> roles_;

@@ -21,7 +21,8 @@ FullSystem randomParticipant(int ni, int nb, int m, unsigned seed) {
   std::srand(seed);
   const int n = ni + nb;
   const Eigen::MatrixXd A = Eigen::MatrixXd::Random(n, n);
-  FullSystem s{A * A.transpose() + n * Eigen::MatrixXd::Identity(n, n), Eigen::VectorXd::Random(n), nb, {}};
+  FullSystem s{
+      A * A.transpose() + n * Eigen::MatrixXd::Identity(n, n), Eigen::VectorXd::Random(n), nb, {}};
   Eigen::MatrixXd G = Eigen::MatrixXd::Random(2 * m, nb);
   s.G = G.sparseView();
   return s;
@@ -30,7 +31,8 @@ FullSystem randomParticipant(int ni, int nb, int m, unsigned seed) {
 CondensedSystem condense(const FullSystem& s) {
   const int ni = static_cast<int>(s.K.rows()) - s.nb;
   const Eigen::MatrixXd Kii = s.K.topLeftCorner(ni, ni), Kib = s.K.topRightCorner(ni, s.nb);
-  const Eigen::MatrixXd Kbi = s.K.bottomLeftCorner(s.nb, ni), Kbb = s.K.bottomRightCorner(s.nb, s.nb);
+  const Eigen::MatrixXd Kbi = s.K.bottomLeftCorner(s.nb, ni),
+                        Kbb = s.K.bottomRightCorner(s.nb, s.nb);
   CondensedSystem c;
   const Eigen::LLT<Eigen::MatrixXd> llt(Kii);
   c.S = Kbb - Kbi * llt.solve(Kib);
@@ -70,11 +72,13 @@ ContactContribution randomContact(int m2, bool symmetric) {
   return c;
 }
 
-void expectPartitionedEqualsMonolithic(bool symmetric, const char* backend) {
-  const std::vector<FullSystem> parts{randomParticipant(7, 3, 2, 11), randomParticipant(5, 4, 3, 12)};
+void expectPartitionedEqualsMonolithic(bool symmetric, const char* backend,
+                                       Eigen::Index dense_limit) {
+  const std::vector<FullSystem> parts{randomParticipant(7, 3, 2, 11),
+                                      randomParticipant(5, 4, 3, 12)};
   const InterfaceSystem system({"sheet", "die"}, {condense(parts[0]), condense(parts[1])});
   const ContactContribution contact = randomContact(2 * 5, symmetric);
-  const InterfaceSolution solution = system.solve(contact, "test");
+  const InterfaceSolution solution = system.solve(contact, "test", false, dense_limit);
   EXPECT_STREQ(solution.backend, backend);
   const Eigen::VectorXd x = monolithic(parts, contact);
   // Interface DOFs of the monolithic solution: the last nb of each participant's block.
@@ -87,12 +91,15 @@ void expectPartitionedEqualsMonolithic(bool symmetric, const char* backend) {
 
 }  // namespace
 
-TEST(InterfaceSystem, CondensedEqualsMonolithicWithCholmod) {
-  expectPartitionedEqualsMonolithic(true, "CHOLMOD");
+// Small systems are assembled dense (LAPACK); a dense limit of 0 forces the sparse path.
+TEST(InterfaceSystem, CondensedEqualsMonolithicWithCholesky) {
+  expectPartitionedEqualsMonolithic(true, "LAPACK Cholesky", InterfaceSystem::kDenseLimit);
+  expectPartitionedEqualsMonolithic(true, "CHOLMOD", 0);
 }
 
-TEST(InterfaceSystem, CondensedEqualsMonolithicWithUmfpackWhenNonSymmetric) {
-  expectPartitionedEqualsMonolithic(false, "UMFPACK");
+TEST(InterfaceSystem, CondensedEqualsMonolithicWithLuWhenNonSymmetric) {
+  expectPartitionedEqualsMonolithic(false, "LAPACK LU", InterfaceSystem::kDenseLimit);
+  expectPartitionedEqualsMonolithic(false, "UMFPACK", 0);
 }
 
 TEST(InterfaceSystem, UnknownSurfaceIsAUserErrorListingTheDeclaredOnes) {
@@ -130,7 +137,8 @@ TEST(InterfaceSystem, ConditionEstimateMatchesTheExactOneNormCondition) {
   EXPECT_EQ(diagonal.solve(none, "test").condition, 0.0);  // not asked for
   EXPECT_NEAR(diagonal.solve(none, "test", true).condition, 500.0, 500.0 * 1e-12);
 
-  const std::vector<FullSystem> parts{randomParticipant(7, 3, 2, 11), randomParticipant(5, 4, 3, 12)};
+  const std::vector<FullSystem> parts{randomParticipant(7, 3, 2, 11),
+                                      randomParticipant(5, 4, 3, 12)};
   const InterfaceSystem system({"sheet", "die"}, {condense(parts[0]), condense(parts[1])});
   const ContactContribution contact = randomContact(2 * 5, false);
   Eigen::MatrixXd A = Eigen::MatrixXd::Zero(7, 7);
@@ -140,8 +148,8 @@ TEST(InterfaceSystem, ConditionEstimateMatchesTheExactOneNormCondition) {
   G.topLeftCorner(4, 3) = Eigen::MatrixXd(parts[0].G);
   G.bottomRightCorner(6, 4) = Eigen::MatrixXd(parts[1].G);
   A += G.transpose() * Eigen::MatrixXd(contact.K) * G;
-  const double exact = A.cwiseAbs().colwise().sum().maxCoeff() *
-                       A.inverse().cwiseAbs().colwise().sum().maxCoeff();
+  const double exact =
+      A.cwiseAbs().colwise().sum().maxCoeff() * A.inverse().cwiseAbs().colwise().sum().maxCoeff();
   const double estimate = system.solve(contact, "test", true).condition;
   EXPECT_LE(estimate, exact * (1 + 1e-10));
   EXPECT_GE(estimate, exact / 3);
