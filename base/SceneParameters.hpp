@@ -138,6 +138,9 @@ struct DieParameters {
   // factorised tangent and taken off the condensed S again (exact, DieModel::condenseTangent):
   // they keep it positive definite under the die's pressure, [0, 100]; 0: K itself.
   double interface_shift = 1.0;
+  // Increments that reuse the last factorised tangent K' (and its condensed S) before a new one
+  // is assembled, [0, 10]; 0: a new tangent every increment (DieModel::condense).
+  int tangent_reuse = 0;
   bool piston = true;           // u_z = stroke at z = 0, frictionless
   bool symmetry_axis = true;    // u_r = 0 at r = 0
   double strain_increment_limit = 0.002;   // r2 of the die

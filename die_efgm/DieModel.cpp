@@ -135,7 +135,34 @@ CondensedSystem DieModel::condense(const IncrementLoad& load) {
   // (base/ResidualForceCorrection.hpp).
   f_ = body_->penaltyForce(target_increments) - body_->penaltyForce({}) +
        outOfBalance() / correctionStepEstimate(last_r_min_);
+  if (tangent_age_ < parameters_.tangent_reuse && S_.rows() == Gm_.rows() &&
+      solver_.symmetry() == Symmetry::SymmetricPositiveDefinite) {
+    ++tangent_age_;
+    return condenseWithLastTangent();
+  }
+  tangent_age_ = 0;
   return condenseTangent("die stiffness, increment " + std::to_string(increment_));
+}
+
+// die { tangent_reuse }: K' (factorised), S and D of the last condenseTangent(), the right-hand
+// side of this increment: u0 = K'^-1 f, d0 = Gm u0, g = S' d0.
+CondensedSystem DieModel::condenseWithLastTangent() {
+  u0_ = solver_.solve(f_);
+  return condensedSystem(0.0);
+}
+
+// S and g = S' Gm u0 (u0 = K'^-1 f solved), sent to the coupler; recover() may follow.
+CondensedSystem DieModel::condensedSystem(double assembly_seconds) {
+  d0_ = Gm_ * u0_;
+  CondensedSystem system;
+  system.S = S_;
+  system.g = Sp_ * d0_;
+  system.geometry = interfaceGeometry();
+  system.symmetric = true;
+  system.assembly_seconds = assembly_seconds;
+  condensed_ = true;
+  recovered_ = false;
+  return system;
 }
 
 // K at the current state, factorised, condensed with the right-hand side f_ (class comment).
@@ -186,16 +213,7 @@ CondensedSystem DieModel::condenseTangent(const std::string& context) {
   Sp_ = 0.5 * (Sp_ + Sp_.transpose()).eval();
   S_ = Sp_;
   if (shift_.size()) S_.diagonal() -= shift_;
-  d0_ = Gm_ * u0_;
-  CondensedSystem system;
-  system.S = S_;
-  system.g = Sp_ * d0_;
-  system.geometry = interfaceGeometry();
-  system.symmetric = true;
-  system.assembly_seconds = assembly_seconds;
-  condensed_ = true;
-  recovered_ = false;
-  return system;
+  return condensedSystem(assembly_seconds);
 }
 
 // K' = K + Gm^T D Gm into shifted_. Where K's pattern holds every DOF pair an interface point

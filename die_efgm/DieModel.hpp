@@ -62,7 +62,7 @@ class DieModel final : public CoupledParticipant {
   double boundaryVolume() const;  // enclosed by the deformed boundary [mm^3]
   double boundaryVolume0() const { return boundary_volume0_; }  // initial
   Summary summary() const;
-  const Eigen::SparseMatrix<double>& stiffness() const { return K_; }  // K of the last condense
+  const Eigen::SparseMatrix<double>& stiffness() const { return K_; }  // K of the last new tangent
   const Eigen::VectorXd& rightHandSide() const { return f_; }  // f of the last condense(Correction)
   const Eigen::SparseMatrix<double>& interfaceMap() const { return Gm_; }
   // du of the last recover() or applyCorrection().
@@ -78,6 +78,8 @@ class DieModel final : public CoupledParticipant {
   void addInterfaceSprings();
   void listInterfaceSprings();
   void recoverIncrement(const Eigen::VectorXd& interface_increment);
+  CondensedSystem condenseWithLastTangent();
+  CondensedSystem condensedSystem(double assembly_seconds);
   CondensedSystem condenseTangent(const std::string& context);
 
   DieParameters parameters_;
@@ -113,6 +115,7 @@ class DieModel final : public CoupledParticipant {
   bool springs_in_pattern_ = true;
   double stroke_increment_ = 0;
   bool condensed_ = false, recovered_ = false;
+  int tangent_age_ = 0;  // increments since the tangent was last assembled (tangent_reuse)
   bool indefinite_tangent_ = false;
   // Committed-state diagnostics.
   Eigen::VectorXd internal_force_;

@@ -242,6 +242,7 @@ DieParameters readDie(const SceneReader& in, const Node& node) {
   d.container_wall = in.flag(node, "container_wall", d.container_wall);
   d.wall_surface_depth = in.number(node, "wall_surface_depth", {0, d.height}, d.wall_surface_depth);
   d.interface_shift = in.number(node, "interface_shift", {0, 100}, d.interface_shift);
+  d.tangent_reuse = in.integer(node, "tangent_reuse", {0, 10}, d.tangent_reuse);
   d.piston = in.flag(node, "piston", d.piston);
   d.strain_increment_limit = in.number(node, "strain_increment_limit", {1e-6, 0.1}, d.strain_increment_limit);
   d.strain_increment_cell_mean = in.flag(node, "strain_increment_cell_mean", d.strain_increment_cell_mean);

@@ -160,6 +160,47 @@ TEST(DieModel, InterfaceShiftLeavesTheCondensedSystemUnchanged) {
   }
 }
 
+// die { tangent_reuse: 2 }: increments 1, 4, 7 assemble and factorise a new tangent, the two
+// after each reuse it. A reused increment sends exactly the S of the last new tangent (bitwise),
+// and its condensation stays exact for that lagged K: Gm du = d (1e-10 relative, as the
+// condensation test above) and K du - f lies in the range of Gm^T (the interface force,
+// residual below 1e-8 of |f|: round-off of the least-squares fit at cond(K) ~ 1e8 times the
+// solve's 1e-16). A new tangent changes S (the die stiffens under pressure): above 1e-6.
+TEST(DieModel, TangentReuseKeepsTheCondensationExactForTheLaggedTangent) {
+  SceneParameters scene = sceneA(12, 10);
+  scene.die->meshfree.integration = DieIntegration::StabilizedNodal;
+  scene.die->meshfree.nodal_stabilization = 1.5;
+  scene.die->tangent_reuse = 2;
+  DieModel die(scene);
+  Eigen::MatrixXd last_new_S;
+  for (int k = 1; k <= 7; ++k) {
+    IncrementLoad load;
+    load.increment = k;
+    load.stroke_increment = 0.2;
+    const CondensedSystem system = die.condense(load);
+    const bool new_tangent = (k - 1) % 3 == 0;
+    if (new_tangent) {
+      if (k > 1) {
+        EXPECT_GT((system.S - last_new_S).norm() / last_new_S.norm(), 1e-6) << k;
+      }
+      last_new_S = system.S;
+    } else {
+      EXPECT_EQ((system.S - last_new_S).norm(), 0.0) << "increment " << k;
+    }
+    const Eigen::VectorXd d = plateAnswer(system, 1e3);
+    die.recover(d);
+    const Eigen::SparseMatrix<double>& K = die.stiffness();  // of the last new tangent
+    const Eigen::SparseMatrix<double>& Gm = die.interfaceMap();
+    const Eigen::VectorXd& du = die.trialNodalIncrement();
+    const Eigen::VectorXd r = K * du - die.rightHandSide();
+    const Eigen::MatrixXd GmT(Gm.transpose());
+    const Eigen::VectorXd lambda = GmT.colPivHouseholderQr().solve(r);
+    EXPECT_LT((Gm * du - d).norm() / d.norm(), 1e-10) << "increment " << k;
+    EXPECT_LT((GmT * lambda - r).norm() / die.rightHandSide().norm(), 1e-8) << "increment " << k;
+    die.commit(1.0);
+  }
+}
+
 TEST(DieModel, SceneAInterfaceSummaryAndOutput) {
   DieModel die(sceneA());
   const InterfaceGeometry g = die.interfaceGeometry();
