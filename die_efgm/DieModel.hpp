@@ -10,12 +10,16 @@
 // the coupler is the identity. With one CHOLMOD factorisation per increment of
 // K' = K + Gm^T D Gm (D >= 0 diagonal springs on the interface points, interfaceShift()):
 //   C = Gm K'^{-1} Gm^T,  u0 = K'^{-1} f,  S' = C^{-1},  S = S' - D,  d0 = Gm u0,  g = S' d0,
-// and after the coupler's answer d:  dlambda = S' (d - d0) - D d,  du = K'^{-1} (f + Gm^T S' (d -
-// d0)), which is K du = f + Gm^T dlambda, Gm du = d exactly (Woodbury); D = 0 gives the plain S =
-// (Gm K^{-1} Gm^T)^{-1}. With K' = P^T L L^T P, C = W^T W, W = L^{-1} P Gm^T: one triangular solve
-// per interface column (SparseSolver::compliance), and one full solve per recovery. dlambda is the
-// interface force increment on the die; its sum lambda is kept, so the out-of-balance force of the
-// committed state,
+// and after the coupler's answer d:
+//   dlambda = S' (d - d0) - D d,  du = K'^{-1} (f + Gm^T S' (d - d0)),
+// which is K du = f + Gm^T dlambda, Gm du = d exactly (Woodbury); D = 0 gives the plain
+// S = (Gm K^{-1} Gm^T)^{-1}. With K' = P^T L L^T P, C = W^T W, W = L^{-1} P Gm^T: one triangular
+// solve per interface column (SparseSolver::compliance), and one full solve per recovery.
+// With die { tangent_reuse: k } the k increments after a new tangent keep its factorised K', S
+// and D and condense only their own f: a lagged tangent, for which the recovery is exact, whose
+// lag the residual-force correction takes up (condense()).
+// dlambda is the interface force increment on the die; its sum lambda is kept, so the
+// out-of-balance force of the committed state,
 //   R = f_penalty(u, targets) + Gm^T lambda - f_int(sigma),
 // enters the next increment's right-hand side f = R + (penalty target increments) (residual-force
 // correction of the static-explicit drift); |R| / |f_int| is reported as "residual_norm".
