@@ -130,12 +130,23 @@ Eigen::VectorXd SparseSolver::solve(const Eigen::VectorXd& rhs) const {
 
 // Supernodal: W = L^-1 P B, B^T A^-1 B = W^T W (its lower triangle by a rank update, then
 // mirrored): one triangular solve per column instead of two, and symmetric by construction.
-Eigen::MatrixXd SparseSolver::compliance(const Eigen::SparseMatrix<double>& B) const {
+Eigen::MatrixXd SparseSolver::compliance(const Eigen::SparseMatrix<double>& B,
+                                         Eigen::MatrixXd* solution) const {
   FLEXDIE_ASSERT(B.rows() == size_, "compliance: B's rows differ from the matrix: " + context_);
-  if (!backend_->supernodal) return B.transpose() * solve(Eigen::MatrixXd(B));
+  if (!backend_->supernodal) {
+    Eigen::MatrixXd X = solve(Eigen::MatrixXd(B));
+    Eigen::MatrixXd C = B.transpose() * X;
+    if (solution) *solution = std::move(X);
+    return C;
+  }
   const Eigen::MatrixXd W = backend_->supernodal->forwardSolve(B);
   if (!W.allFinite())
     throw NumericalBreakdown("sparse solve produced a non-finite value for " + context_);
+  if (solution) {
+    *solution = backend_->supernodal->backwardSolve(W);
+    if (!solution->allFinite())
+      throw NumericalBreakdown("sparse solve produced a non-finite value for " + context_);
+  }
   Eigen::MatrixXd C = Eigen::MatrixXd::Zero(B.cols(), B.cols());
   C.selfadjointView<Eigen::Lower>().rankUpdate(W.transpose());
   C.triangularView<Eigen::StrictlyUpper>() = C.transpose();

@@ -31,8 +31,10 @@ class SparseSolver {
   Eigen::MatrixXd solve(const Eigen::MatrixXd& rhs) const;
   Eigen::VectorXd solve(const Eigen::VectorXd& rhs) const;
   // B^T A^-1 B, symmetric for a symmetric A: with a supernodal Cholesky A = P^T L L^T P as
-  // (L^-1 P B)^T (L^-1 P B), half the triangular solves of B^T (A^-1 B).
-  Eigen::MatrixXd compliance(const Eigen::SparseMatrix<double>& B) const;
+  // (L^-1 P B)^T (L^-1 P B), half the triangular solves of B^T (A^-1 B). With `solution`, also
+  // A^-1 B (the other half).
+  Eigen::MatrixXd compliance(const Eigen::SparseMatrix<double>& B,
+                             Eigen::MatrixXd* solution = nullptr) const;
 
   Eigen::Index size() const { return size_; }
   Symmetry symmetry() const { return symmetry_; }

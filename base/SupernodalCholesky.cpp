@@ -136,6 +136,14 @@ Eigen::MatrixXd SupernodalCholesky::solve(const Eigen::MatrixXd& B) const {
   return x;
 }
 
+Eigen::MatrixXd SupernodalCholesky::backwardSolve(const Eigen::MatrixXd& W) const {
+  const Eigen::MatrixXd y = solveSystem(CHOLMOD_Lt, W);
+  Eigen::MatrixXd x(W.rows(), W.cols());
+  for (Eigen::Index c = 0; c < W.cols(); ++c)
+    for (Eigen::Index k = 0; k < W.rows(); ++k) x(perm_[std::size_t(k)], c) = y(k, c);
+  return x;
+}
+
 Eigen::MatrixXd SupernodalCholesky::forwardSolve(const Eigen::SparseMatrix<double>& B) const {
   Eigen::MatrixXd permuted = Eigen::MatrixXd::Zero(B.rows(), B.cols());
   for (int c = 0; c < B.outerSize(); ++c)

@@ -11,7 +11,7 @@
 // (same permutation, same elimination tree, same supernodes).
 //
 // solve() solves A X = B; forwardSolve() returns W = L^-1 P B, so that B^T A^-1 B = W^T W with
-// half the triangular solves of B^T (A^-1 B).
+// half the triangular solves of B^T (A^-1 B), and backwardSolve(W) then A^-1 B.
 #pragma once
 
 #include <cholmod.h>
@@ -38,6 +38,8 @@ class SupernodalCholesky {
 
   Eigen::MatrixXd solve(const Eigen::MatrixXd& B) const;
   Eigen::MatrixXd forwardSolve(const Eigen::SparseMatrix<double>& B) const;
+  // X = P^T L^-T W: with W = forwardSolve(B), X = A^-1 B.
+  Eigen::MatrixXd backwardSolve(const Eigen::MatrixXd& W) const;
 
  private:
   Eigen::MatrixXd solveSystem(int system, const Eigen::MatrixXd& permuted_rhs) const;

@@ -632,13 +632,18 @@ void AxisymmetricEfgBody::commitIncrement(const Eigen::VectorXd& du, long increm
   }
   for (size_t q = 0; q < stabilization_gram_.size() && meshfree_.nodal_stabilization > 0; ++q) {
     const ShapeValues& shape = points_[q].shape;
-    Eigen::Matrix2Xd dU(2, shape.nodes.size());  // rows u_r, u_z over the point's nodes
-    for (size_t a = 0; a < shape.nodes.size(); ++a)
-      dU.col(Eigen::Index(a)) = du.segment<2>(2 * shape.nodes[a]);
-    // c sum_s w_s (G_s - G_L)^T (G_s - G_L) du, per node and component.
-    const Eigen::Matrix2Xd f = stabilizationModulus(points_[q]) * (dU * stabilization_gram_[q]);
-    for (size_t a = 0; a < shape.nodes.size(); ++a)
-      stabilization_force_.segment<2>(2 * shape.nodes[a]) += f.col(Eigen::Index(a));
+    const Eigen::Index n = Eigen::Index(shape.nodes.size());
+    Eigen::MatrixX2d dU(n, 2);  // columns u_r, u_z over the point's nodes
+    for (Eigen::Index a = 0; a < n; ++a) dU.row(a) = du.segment<2>(2 * shape.nodes[a]).transpose();
+    // c sum_s w_s (G_s - G_L)^T (G_s - G_L) du, per node and component: a matrix-vector product
+    // per component (Eigen's general product with 2 rows spent most of its time packing).
+    const Eigen::MatrixXd& gram = stabilization_gram_[q];
+    Eigen::MatrixX2d f(n, 2);
+    f.col(0).noalias() = gram.transpose() * dU.col(0);
+    f.col(1).noalias() = gram.transpose() * dU.col(1);
+    const double c = stabilizationModulus(points_[q]);
+    for (Eigen::Index a = 0; a < n; ++a)
+      stabilization_force_.segment<2>(2 * shape.nodes[a]) += c * f.row(a).transpose();
   }
   for (size_t q = 0; q < updated.size(); ++q) {
     points_[q].F = updated[q].F;

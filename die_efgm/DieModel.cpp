@@ -168,7 +168,7 @@ CondensedSystem DieModel::condensedSystem(double assembly_seconds) {
 // K at the current state, factorised, condensed with the right-hand side f_ (class comment).
 // The factorised matrix is K' = K + Gm^T D Gm (D = interfaceShift(), springs on the interface
 // points): by the Woodbury identity (Gm K'^-1 Gm^T)^-1 = S + D exactly, so S = S' - D with
-// S' = (Gm K'^-1 Gm^T)^-1, and the recovery du = K'^-1 (f + Gm^T S' (d - d0')) (class comment).
+// S' = (Gm K'^-1 Gm^T)^-1, and the recovery du = u0' + Y' S' (d - d0') (class comment).
 // K itself, whose top face is free, turns indefinite under the die's pressure (the rotational
 // modes' geometric stiffness -p); K' stays positive definite while S + D does and the interior
 // (Gm du = 0) is stable, so it is factorised by supernodal Cholesky, backward stable, instead of
@@ -191,18 +191,19 @@ CondensedSystem DieModel::condenseTangent(const std::string& context) {
     // LDL^T has no pivoting: if a tiny pivot spoiled the solves (normwise backward error
     // |K y - b| / (|K| |y| + |b|) above 1e-12), factorise with LU instead.
     const Eigen::MatrixXd B(GmT);
-    Eigen::MatrixXd Y = solver_.solve(B);
+    Y_ = solver_.solve(B);
     const double k = K.norm();
-    const double eY = (K * Y - B).norm() / (k * Y.norm() + B.norm());
+    const double eY = (K * Y_ - B).norm() / (k * Y_.norm() + B.norm());
     const double eu = (K * u0_ - f_).norm() / (k * u0_.norm() + f_.norm() + 1e-300);
     if (!(eY <= 1e-12) || !(eu <= 1e-12)) {
       solver_.factorize(K, Symmetry::General, context + " (indefinite, LU)");
-      Y = solver_.solve(B);
+      Y_ = solver_.solve(B);
       u0_ = solver_.solve(f_);
     }
-    C = Gm_ * Y;
+    C = Gm_ * Y_;
   } else {
-    C = solver_.compliance(GmT);  // Cholesky: (L^-1 P Gm^T)^T (L^-1 P Gm^T)
+    // Cholesky: C = W^T W, W = L^-1 P Gm^T, and Y' = P^T L^-T W.
+    C = solver_.compliance(GmT, &Y_);
   }
   C = 0.5 * (C + C.transpose()).eval();
   const Eigen::FullPivLU<Eigen::MatrixXd> lu(C);
@@ -295,12 +296,12 @@ void DieModel::factorize(const Eigen::SparseMatrix<double>& K, const std::string
 }
 
 // dlambda = S (d - d0) with S = S' - D and d0 = K^-1 f mapped: S' (d - d0') - D d, and
-// du = K'^-1 (f + Gm^T (dlambda + D d)) = K'^-1 (f + Gm^T S' (d - d0')) (condenseTangent()).
+// du = u0' + Y' (dlambda + D d) = u0' + Y' S' (d - d0') (condenseTangent()).
 void DieModel::recoverIncrement(const Eigen::VectorXd& d) {
   const Eigen::VectorXd interface_force = Sp_ * (d - d0_);
   dlambda_ = interface_force;
   if (shift_.size()) dlambda_ -= shift_.cwiseProduct(d);
-  du_ = solver_.solve(Eigen::VectorXd(f_ + Gm_.transpose() * interface_force));
+  du_ = u0_ + Y_ * interface_force;
 }
 
 Recovery DieModel::recover(const Eigen::VectorXd& interface_increment) {

@@ -11,10 +11,10 @@
 // K' = K + Gm^T D Gm (D >= 0 diagonal springs on the interface points, interfaceShift()):
 //   C = Gm K'^{-1} Gm^T,  u0 = K'^{-1} f,  S' = C^{-1},  S = S' - D,  d0 = Gm u0,  g = S' d0,
 // and after the coupler's answer d:
-//   dlambda = S' (d - d0) - D d,  du = K'^{-1} (f + Gm^T S' (d - d0)),
+//   dlambda = S' (d - d0) - D d,  du = u0 + Y S' (d - d0),  Y = K'^{-1} Gm^T,
 // which is K du = f + Gm^T dlambda, Gm du = d exactly (Woodbury); D = 0 gives the plain
-// S = (Gm K^{-1} Gm^T)^{-1}. With K' = P^T L L^T P, C = W^T W, W = L^{-1} P Gm^T: one triangular
-// solve per interface column (SparseSolver::compliance), and one full solve per recovery.
+// S = (Gm K^{-1} Gm^T)^{-1}. With K' = P^T L L^T P, C = W^T W and Y = P^T L^{-T} W with
+// W = L^{-1} P Gm^T (SparseSolver::compliance): C exactly symmetric, and each recovery a product.
 // With die { tangent_reuse: k } the k increments after a new tangent keep its factorised K', S
 // and D and condense only their own f: a lagged tangent, for which the recovery is exact, whose
 // lag the residual-force correction takes up (condense()).
@@ -49,7 +49,7 @@ class DieModel final : public CoupledParticipant {
   Summary commit(double r_min) override;
   // Equilibrium iteration with this increment's factorisation: R = the out-of-balance force of
   // the current state, u0 = K'^-1 R, g_c = S' Gm u0; the correction d then as recover()'s
-  // dlambda = S' (d - Gm u0) - D d, du = K'^-1 (R + Gm^T S' (d - Gm u0)), applied in full.
+  // dlambda = S' (d - Gm u0) - D d, du = u0 + Y S' (d - Gm u0), applied in full.
   CorrectionSystem condenseCorrection() override;
   void applyCorrection(const Eigen::VectorXd& interface_correction) override;
   void revertCorrection() override;
@@ -107,7 +107,7 @@ class DieModel final : public CoupledParticipant {
   SparseSolver solver_;
   Eigen::SparseMatrix<double> K_;
   Eigen::VectorXd f_, u0_, d0_, du_, dlambda_;
-  Eigen::MatrixXd S_, Sp_;               // S, S' = S + D (condenseTangent())
+  Eigen::MatrixXd Y_, S_, Sp_;           // Y' = K'^-1 Gm^T, S, S' = S + D (condenseTangent())
   Eigen::VectorXd shift_;                // D, empty: none
   Eigen::SparseMatrix<double> shifted_;  // K' = K + Gm^T D Gm
   struct SpringEntry {

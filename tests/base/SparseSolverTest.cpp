@@ -135,10 +135,11 @@ TEST(SparseSolver, SupernodalCholeskySolvesAndRefactorises) {
   EXPECT_LT((solver.solve(Eigen::VectorXd(other * y_ref)) - y_ref).norm() / y_ref.norm(), 1e-12);
 }
 
-// B^T A^-1 B by the forward half (W^T W, W = L^-1 P B) against B^T (A^-1 B) by UMFPACK's LU of
-// the same A: 1e-12 relative (both backward stable at condition ~ 240), and exactly symmetric
-// (W^T W's lower triangle mirrored). Below 300 unknowns (simplicial) compliance() is
-// B^T (A^-1 B) itself: the same check, symmetric to round-off only (1e-14 relative).
+// B^T A^-1 B by the forward half (W^T W, W = L^-1 P B), and A^-1 B from W by the backward half,
+// against B^T (A^-1 B) and A^-1 B by UMFPACK's LU of the same A: 1e-12 relative (both backward
+// stable at condition ~ 240), and exactly symmetric (W^T W's lower triangle mirrored). Below 300
+// unknowns (simplicial) compliance() is B^T (A^-1 B) itself: the same check, symmetric to round-off
+// only (1e-14 relative).
 TEST(SparseSolver, ComplianceIsBTransposeAInverseB) {
   for (int m : {24, 12}) {
     const Eigen::SparseMatrix<double> k = gridLaplacian(m, 0.5);
@@ -152,9 +153,13 @@ TEST(SparseSolver, ComplianceIsBTransposeAInverseB) {
     SparseSolver cholesky, lu;
     cholesky.factorize(k, Symmetry::SymmetricPositiveDefinite, "grid laplacian");
     lu.factorize(k, Symmetry::General, "grid laplacian, LU");
-    const Eigen::MatrixXd C = cholesky.compliance(B);
-    const Eigen::MatrixXd reference = B.transpose() * lu.solve(Eigen::MatrixXd(B));
+    Eigen::MatrixXd X;
+    const Eigen::MatrixXd C = cholesky.compliance(B, &X);
+    const Eigen::MatrixXd X_reference = lu.solve(Eigen::MatrixXd(B));
+    const Eigen::MatrixXd reference = B.transpose() * X_reference;
     EXPECT_LT((C - reference).norm() / reference.norm(), 1e-12) << m;
+    EXPECT_LT((X - X_reference).norm() / X_reference.norm(), 1e-12) << m;  // A^-1 B too
+    EXPECT_EQ((cholesky.compliance(B) - C).norm(), 0.0) << m;              // the same C without
     if (m == 24)
       EXPECT_EQ((C - C.transpose()).norm(), 0.0);
     else
