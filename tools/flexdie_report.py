@@ -37,6 +37,10 @@ def tag_height(path, prefix):
     return float(m.group(1)) if m else None
 
 
+# Fixed margins for the two-panel figures: tight_layout() took 0.43 s of the report's 1.1 s.
+PAIR_MARGINS = dict(left=0.07, right=0.98, bottom=0.13, top=0.97, wspace=0.25)
+
+
 def plot_history(folder, history):
     fig, axes = plt.subplots(1, 2, figsize=(10, 4))
     if column(history, "stroke"):
@@ -55,7 +59,7 @@ def plot_history(folder, history):
         axes[1].set_ylabel("pole thickness [mm]")
     for a in axes:
         a.grid(True, alpha=0.3)
-    fig.tight_layout()
+    fig.subplots_adjust(**PAIR_MARGINS)
     fig.savefig(os.path.join(folder, "history.png"), dpi=110)
     plt.close(fig)
 
@@ -73,7 +77,7 @@ def plot_profiles(folder, profiles):
         a.set_xlabel("initial radius r0 [mm]")
         a.grid(True, alpha=0.3)
         a.legend(fontsize=7)
-    fig.tight_layout()
+    fig.subplots_adjust(**PAIR_MARGINS)
     fig.savefig(os.path.join(folder, "profiles.png"), dpi=110)
     plt.close(fig)
 
@@ -88,7 +92,7 @@ def plot_die(folder, die_rows, h):
     ax.set_xlabel("r [mm]")
     ax.set_ylabel("z [mm]")
     ax.legend(fontsize=7)
-    fig.tight_layout()
+    fig.subplots_adjust(left=0.12, right=0.97, bottom=0.1, top=0.97)
     fig.savefig(os.path.join(folder, "die.png"), dpi=110)
     plt.close(fig)
 
