@@ -135,6 +135,8 @@ CondensedSystem DieModel::condense(const IncrementLoad& load) {
   // (base/ResidualForceCorrection.hpp).
   f_ = body_->penaltyForce(target_increments) - body_->penaltyForce({}) +
        outOfBalance() / correctionStepEstimate(last_r_min_);
+  // die { tangent_reuse }: the last new tangent again, but not before the first one, nor while
+  // the tangent is indefinite (factorised by LDL^T or LU: a new one every increment then).
   if (tangent_age_ < parameters_.tangent_reuse && S_.rows() == Gm_.rows() &&
       solver_.symmetry() == Symmetry::SymmetricPositiveDefinite) {
     ++tangent_age_;
