@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 
 #include "base/Error.hpp"
 
@@ -40,7 +42,8 @@ TEST(SceneLoader, EveryCaseFileParses) {
 
 // Reference: the numbers of ../shared/SCENES.md, scene A and B.
 TEST(SceneLoader, SceneAHoldsTheNumbersOfScenesMd) {
-  const SceneParameters a = loadScene(std::string(FLEXDIE_SOURCE_DIR) + "/cases/al1060_elastic_die.textproto");
+  const SceneParameters a =
+      loadScene(std::string(FLEXDIE_SOURCE_DIR) + "/cases/al1060_elastic_die.textproto");
   ASSERT_TRUE(a.sheet && a.die && a.die->mooney_rivlin);
   EXPECT_EQ(a.sheet->elements, 33);
   EXPECT_DOUBLE_EQ(a.sheet->material.E, 69800.0);
@@ -57,11 +60,14 @@ TEST(SceneLoader, SceneAHoldsTheNumbersOfScenesMd) {
   EXPECT_DOUBLE_EQ(a.die->wall_surface_depth, 10.0);
   ASSERT_EQ(a.contacts.size(), 2u);
   EXPECT_EQ(a.contacts[1].slave, "die.wall");
-  EXPECT_TRUE(a.sheet->bottom_face_contact);   // named by the contact pair
-  EXPECT_FALSE(a.sheet->top_face_contact);     // nothing touches the top face in scene A
+  EXPECT_TRUE(a.sheet->bottom_face_contact);  // named by the contact pair
+  EXPECT_FALSE(a.sheet->top_face_contact);    // nothing touches the top face in scene A
   EXPECT_EQ(a.reported_heights, (std::vector<double>{19.5, 30.0}));
   EXPECT_DOUBLE_EQ(*a.end.bulge_height, 30.0);
-  const SceneParameters b = loadScene(std::string(FLEXDIE_SOURCE_DIR) + "/cases/ss321_polyurethane.textproto");
+  EXPECT_EQ(a.die->tangent_reuse, 8);           // the scene's choice (docs/validation-coupled.md)
+  EXPECT_EQ(DieParameters{}.tangent_reuse, 0);  // the paper's scheme is the default
+  const SceneParameters b =
+      loadScene(std::string(FLEXDIE_SOURCE_DIR) + "/cases/ss321_polyurethane.textproto");
   ASSERT_TRUE(b.die && b.die->mooney_rivlin);
   EXPECT_DOUBLE_EQ(b.die->mooney_rivlin->C10, 4.0);
   EXPECT_DOUBLE_EQ(b.die->mooney_rivlin->bulk_modulus, 2000.0);
@@ -114,6 +120,14 @@ TEST(SceneLoader, OutOfRangeValueIsRejectedAtItsLine) {
   const std::string e = errorOf(text);
   EXPECT_NE(e.find("scene.textproto:2:26:"), std::string::npos) << e;  // where "stiffness" stands
   EXPECT_NE(e.find("spring_chain[0].stiffness = -5 lies outside (0, inf)"), std::string::npos) << e;
+}
+
+TEST(SceneLoader, TangentReuseOutsideItsRangeIsRejected) {
+  std::ifstream in(std::string(FLEXDIE_SOURCE_DIR) + "/cases/al1060_elastic_die.textproto");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  text.replace(text.find("tangent_reuse: 8"), 16, "tangent_reuse: 11");
+  const std::string e = errorOf(text);
+  EXPECT_NE(e.find("die.tangent_reuse = 11 lies outside [0, 10]"), std::string::npos) << e;
 }
 
 TEST(SceneLoader, MissingEndConditionIsAnError) {
