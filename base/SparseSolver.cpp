@@ -73,8 +73,10 @@ void SparseSolver::factorize(const Eigen::SparseMatrix<double>& input, Symmetry 
   context_ = context;
   if (!reuse) backend_->reset();
   if (size_ == 0) return;
-  const std::string failed = "CHOLMOD factorisation failed (matrix not positive definite) for " +
-                             context + " (" + std::to_string(size_) + " unknowns)";
+  const auto failed = [&] {
+    return NumericalBreakdown("CHOLMOD factorisation failed (matrix not positive definite) for " +
+                              context + " (" + std::to_string(size_) + " unknowns)");
+  };
   if (supernodal) {
     if (!reuse) {
       backend_->supernodal = std::make_unique<SupernodalCholesky>();
@@ -82,7 +84,7 @@ void SparseSolver::factorize(const Eigen::SparseMatrix<double>& input, Symmetry 
         throw NumericalBreakdown("CHOLMOD analysis failed for " + context);
       backend_->remember(A);
     }
-    if (!backend_->supernodal->factorize(A)) throw NumericalBreakdown(failed);
+    if (!backend_->supernodal->factorize(A)) throw failed();
   } else if (symmetry != Symmetry::General) {
     if (!reuse) {
       auto& llt = backend_->cholmod.emplace();
@@ -96,7 +98,7 @@ void SparseSolver::factorize(const Eigen::SparseMatrix<double>& input, Symmetry 
     if (backend_->cholmod->info() != Eigen::Success ||
         (symmetry == Symmetry::SymmetricPositiveDefinite &&
          backend_->cholmod->cholmod().status != CHOLMOD_OK))
-      throw NumericalBreakdown(failed);
+      throw failed();
   } else {
     if (!reuse) {
       backend_->umfpack.emplace();

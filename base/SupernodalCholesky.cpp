@@ -124,24 +124,23 @@ Eigen::MatrixXd SupernodalCholesky::solveSystem(int system,
                                            permuted_rhs.cols());
 }
 
-Eigen::MatrixXd SupernodalCholesky::solve(const Eigen::MatrixXd& B) const {
-  const Eigen::Index n = B.rows();
-  Eigen::MatrixXd permuted(n, B.cols());
-  for (Eigen::Index c = 0; c < B.cols(); ++c)
-    for (Eigen::Index k = 0; k < n; ++k) permuted(k, c) = B(perm_[std::size_t(k)], c);
-  const Eigen::MatrixXd y = solveSystem(CHOLMOD_A, permuted);
-  Eigen::MatrixXd x(n, B.cols());
-  for (Eigen::Index c = 0; c < B.cols(); ++c)
-    for (Eigen::Index k = 0; k < n; ++k) x(perm_[std::size_t(k)], c) = y(k, c);
+// P^T y: row k of y is row perm_[k] of the result.
+Eigen::MatrixXd SupernodalCholesky::unpermuted(const Eigen::MatrixXd& y) const {
+  Eigen::MatrixXd x(y.rows(), y.cols());
+  for (Eigen::Index c = 0; c < y.cols(); ++c)
+    for (Eigen::Index k = 0; k < y.rows(); ++k) x(perm_[std::size_t(k)], c) = y(k, c);
   return x;
 }
 
+Eigen::MatrixXd SupernodalCholesky::solve(const Eigen::MatrixXd& B) const {
+  Eigen::MatrixXd permuted(B.rows(), B.cols());
+  for (Eigen::Index c = 0; c < B.cols(); ++c)
+    for (Eigen::Index k = 0; k < B.rows(); ++k) permuted(k, c) = B(perm_[std::size_t(k)], c);
+  return unpermuted(solveSystem(CHOLMOD_A, permuted));
+}
+
 Eigen::MatrixXd SupernodalCholesky::backwardSolve(const Eigen::MatrixXd& W) const {
-  const Eigen::MatrixXd y = solveSystem(CHOLMOD_Lt, W);
-  Eigen::MatrixXd x(W.rows(), W.cols());
-  for (Eigen::Index c = 0; c < W.cols(); ++c)
-    for (Eigen::Index k = 0; k < W.rows(); ++k) x(perm_[std::size_t(k)], c) = y(k, c);
-  return x;
+  return unpermuted(solveSystem(CHOLMOD_Lt, W));
 }
 
 Eigen::MatrixXd SupernodalCholesky::forwardSolve(const Eigen::SparseMatrix<double>& B) const {

@@ -43,6 +43,7 @@ class SupernodalCholesky {
 
  private:
   Eigen::MatrixXd solveSystem(int system, const Eigen::MatrixXd& permuted_rhs) const;
+  Eigen::MatrixXd unpermuted(const Eigen::MatrixXd& y) const;
 
   mutable cholmod_common common_;
   cholmod_factor* factor_ = nullptr;

@@ -188,24 +188,20 @@ CondensedSystem DieModel::condenseTangent(const std::string& context) {
   factorize(K, context);
   const Eigen::SparseMatrix<double> GmT = Gm_.transpose();
   u0_ = solver_.solve(f_);
-  Eigen::MatrixXd C;  // Gm K'^-1 Gm^T
+  // C = Gm K'^-1 Gm^T and Y' = K'^-1 Gm^T; with Cholesky C = W^T W, W = L^-1 P Gm^T, and
+  // Y' = P^T L^-T W.
+  Eigen::MatrixXd C = solver_.compliance(GmT, &Y_);
   if (solver_.symmetry() == Symmetry::SymmetricIndefinite) {
     // LDL^T has no pivoting: if a tiny pivot spoiled the solves (normwise backward error
     // |K y - b| / (|K| |y| + |b|) above 1e-12), factorise with LU instead.
-    const Eigen::MatrixXd B(GmT);
-    Y_ = solver_.solve(B);
     const double k = K.norm();
-    const double eY = (K * Y_ - B).norm() / (k * Y_.norm() + B.norm());
+    const double eY = (K * Y_ - GmT).norm() / (k * Y_.norm() + GmT.norm());
     const double eu = (K * u0_ - f_).norm() / (k * u0_.norm() + f_.norm() + 1e-300);
     if (!(eY <= 1e-12) || !(eu <= 1e-12)) {
       solver_.factorize(K, Symmetry::General, context + " (indefinite, LU)");
-      Y_ = solver_.solve(B);
       u0_ = solver_.solve(f_);
+      C = solver_.compliance(GmT, &Y_);
     }
-    C = Gm_ * Y_;
-  } else {
-    // Cholesky: C = W^T W, W = L^-1 P Gm^T, and Y' = P^T L^-T W.
-    C = solver_.compliance(GmT, &Y_);
   }
   C = 0.5 * (C + C.transpose()).eval();
   const Eigen::FullPivLU<Eigen::MatrixXd> lu(C);

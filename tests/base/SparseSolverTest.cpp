@@ -21,6 +21,25 @@ Eigen::SparseMatrix<double> laplacian(int n, double skew = 0) {
   k.setFromTriplets(t.begin(), t.end());
   return k;
 }
+
+// 5-point Laplacian on an m x m grid plus `shift` on the diagonal: m = 24 gives 576 unknowns,
+// above SparseSolver's 300, so the supernodal CHOLMOD path (SupernodalCholesky, pre-permuted,
+// natural order) is the one used; its condition number is ~ 4 m^2 / pi^2 ~ 240.
+Eigen::SparseMatrix<double> gridLaplacian(int m, double shift = 0) {
+  std::vector<Eigen::Triplet<double>> t;
+  const auto id = [m](int i, int j) { return i * m + j; };
+  for (int i = 0; i < m; ++i)
+    for (int j = 0; j < m; ++j) {
+      t.emplace_back(id(i, j), id(i, j), 4.0 + shift);
+      if (i + 1 < m)
+        t.emplace_back(id(i, j), id(i + 1, j), -1.0), t.emplace_back(id(i + 1, j), id(i, j), -1.0);
+      if (j + 1 < m)
+        t.emplace_back(id(i, j), id(i, j + 1), -1.0), t.emplace_back(id(i, j + 1), id(i, j), -1.0);
+    }
+  Eigen::SparseMatrix<double> k(m * m, m * m);
+  k.setFromTriplets(t.begin(), t.end());
+  return k;
+}
 }  // namespace
 
 // Reference: a manufactured solution; tolerance 1e-12 relative is round-off for n = 50
@@ -46,12 +65,18 @@ TEST(SparseSolver, UmfpackSolvesNonSymmetricSystem) {
   EXPECT_LT((x - x_ref).norm() / x_ref.norm(), 1e-12);
 }
 
+// Both Cholesky paths: simplicial (10 unknowns) and supernodal (576).
 TEST(SparseSolver, IndefiniteMatrixIsABreakdownNotAWrongAnswer) {
-  auto k = laplacian(10);
-  k.coeffRef(4, 4) = -5.0;
-  SparseSolver solver;
-  EXPECT_THROW(solver.factorize(k, Symmetry::SymmetricPositiveDefinite, "indefinite"),
-               NumericalBreakdown);
+  auto small = laplacian(10);
+  small.coeffRef(4, 4) = -5.0;
+  auto grid = gridLaplacian(24);
+  grid.coeffRef(300, 300) = -10.0;
+  for (const Eigen::SparseMatrix<double>* k : {&small, &grid}) {
+    SparseSolver solver;
+    EXPECT_THROW(solver.factorize(*k, Symmetry::SymmetricPositiveDefinite, "indefinite"),
+                 NumericalBreakdown)
+        << k->rows() << " unknowns";
+  }
 }
 
 // The same indefinite matrix through LDL^T (no pivoting; its pivots here are far from zero):
@@ -95,27 +120,6 @@ TEST(SparseSolver, RefactorisationWithTheSamePatternUsesTheNewValues) {
     EXPECT_LT((solver.solve(Eigen::VectorXd(other * y_ref)) - y_ref).norm(), 1e-12);
   }
 }
-
-namespace {
-// 5-point Laplacian on an m x m grid plus `shift` on the diagonal: m = 24 gives 576 unknowns,
-// above SparseSolver's 300, so the supernodal CHOLMOD path (SupernodalCholesky, pre-permuted,
-// natural order) is the one used; its condition number is ~ 4 m^2 / pi^2 ~ 240.
-Eigen::SparseMatrix<double> gridLaplacian(int m, double shift = 0) {
-  std::vector<Eigen::Triplet<double>> t;
-  const auto id = [m](int i, int j) { return i * m + j; };
-  for (int i = 0; i < m; ++i)
-    for (int j = 0; j < m; ++j) {
-      t.emplace_back(id(i, j), id(i, j), 4.0 + shift);
-      if (i + 1 < m)
-        t.emplace_back(id(i, j), id(i + 1, j), -1.0), t.emplace_back(id(i + 1, j), id(i, j), -1.0);
-      if (j + 1 < m)
-        t.emplace_back(id(i, j), id(i, j + 1), -1.0), t.emplace_back(id(i, j + 1), id(i, j), -1.0);
-    }
-  Eigen::SparseMatrix<double> k(m * m, m * m);
-  k.setFromTriplets(t.begin(), t.end());
-  return k;
-}
-}  // namespace
 
 // Reference: manufactured solutions, 1e-12 relative (round-off at condition ~ 240); refactorised
 // with new values on the same pattern (the gathered pre-permuted values must be the new ones),
@@ -165,12 +169,4 @@ TEST(SparseSolver, ComplianceIsBTransposeAInverseB) {
     else
       EXPECT_LT((C - C.transpose()).norm() / C.norm(), 1e-14);
   }
-}
-
-TEST(SparseSolver, SupernodalIndefiniteMatrixIsABreakdown) {
-  auto k = gridLaplacian(24);
-  k.coeffRef(300, 300) = -10.0;
-  SparseSolver solver;
-  EXPECT_THROW(solver.factorize(k, Symmetry::SymmetricPositiveDefinite, "indefinite grid"),
-               NumericalBreakdown);
 }
