@@ -122,30 +122,43 @@ long Coupler::run() {
   return increment_;
 }
 
-void Coupler::step(RMinimumControl& control, bool& ends) {
-  const auto increment_start = std::chrono::steady_clock::now();
-  wire::Envelope begin;
-  auto& b = *begin.mutable_begin_increment();
+wire::BeginIncrement Coupler::trialLoad() const {
+  wire::BeginIncrement b;
   const double trial = scene_.loading.trial_increment;
   switch (scene_.loading.control) {
     case LoadControl::Stroke: b.set_stroke_increment(trial); break;
     case LoadControl::Pressure: b.set_pressure_increment(trial); break;
     case LoadControl::PoleRise: b.set_control_increment(trial); break;
   }
-  for (auto& peer : peers_) peer.channel->send(begin, increment_);
+  return b;
+}
 
+namespace {
+CondensedSystem condensedOf(const wire::Condensed& c) {
+  CondensedSystem block;
+  block.S = fromWire(c.s(), c.s_sparse());
+  block.g = toVector(c.g());
+  block.geometry = fromWire(c.geometry());
+  block.symmetric = c.symmetric();
+  return block;
+}
+}  // namespace
+
+void Coupler::step(RMinimumControl& control, bool& ends) {
+  const auto increment_start = std::chrono::steady_clock::now();
   std::vector<std::string> roles;
-  std::vector<CondensedSystem> blocks;
-  for (auto& peer : peers_) {
-    const wire::Envelope e = expect(peer, wire::Envelope::kCondensed, "Condensed");
-    const auto& c = e.condensed();
-    CondensedSystem block;
-    block.S = fromWire(c.s());
-    block.g = toVector(c.g());
-    block.geometry = fromWire(c.geometry());
-    block.symmetric = c.symmetric();
-    roles.push_back(peer.role);
-    blocks.push_back(std::move(block));
+  for (const auto& peer : peers_) roles.push_back(peer.role);
+  // This increment's Condensed came with the last Committed (protocol version 3), or is asked
+  // for now.
+  std::vector<CondensedSystem> blocks = std::move(ahead_);
+  ahead_.clear();
+  if (blocks.empty()) {
+    wire::Envelope begin;
+    *begin.mutable_begin_increment() = trialLoad();
+    for (auto& peer : peers_) peer.channel->send(begin, increment_);
+    for (auto& peer : peers_)
+      blocks.push_back(
+          condensedOf(expect(peer, wire::Envelope::kCondensed, "Condensed").condensed()));
   }
   const auto solve_start = std::chrono::steady_clock::now();
   const InterfaceSystem system(roles, std::move(blocks));
@@ -204,26 +217,46 @@ void Coupler::step(RMinimumControl& control, bool& ends) {
   // die's crushed corner).
   const bool iterate = scene_.numerics.equilibrium_iterations > 0 && decision.output_tags.empty() &&
                        increment_ >= iterate_from_;
+  // The run goes on: the message that ends this increment carries the next one's load, and the
+  // participants answer with its Condensed.
+  const bool goes_on = !ends && increment_ < scene_.end.max_increments && !stop_signal_;
+  const wire::BeginIncrement next = trialLoad();
   wire::Envelope commit;
   commit.mutable_commit()->set_r_min(decision.r_min);
   commit.mutable_commit()->set_controlling_limit(decision.controlling);
   commit.mutable_commit()->set_equilibrium_iteration(iterate);
-  if (!iterate)
+  if (!iterate) {
     for (const auto& tag : decision.output_tags) commit.mutable_commit()->add_output_tags(tag);
+    if (goes_on) *commit.mutable_commit()->mutable_next() = next;
+  }
   if (contact_) contact_->commit(decision.r_min);
   for (std::size_t i = 0; i < peers_.size(); ++i) {
     assign(contactForcesOf(system, i), *commit.mutable_commit()->mutable_contact_forces());
     peers_[i].channel->send(commit, increment_);
   }
   EquilibriumIteration iteration;
-  if (iterate) iteration = iterateEquilibrium(system, decision.output_tags);
+  std::vector<wire::Committed> committed;  // each participant's, in peers_ order
+  if (iterate)
+    iteration =
+        iterateEquilibrium(system, decision.output_tags, goes_on ? &next : nullptr, committed);
+  if (committed.empty())
+    for (auto& peer : peers_)
+      committed.push_back(expect(peer, wire::Envelope::kCommitted, "Committed").committed());
+  if (goes_on)
+    for (std::size_t i = 0; i < peers_.size(); ++i) {
+      if (!committed[i].has_next())
+        throw UserError("protocol error: the Committed from '" + peers_[i].role +
+                        "' at increment " + std::to_string(increment_) +
+                        " lacks the next increment's Condensed (next)");
+      ahead_.push_back(condensedOf(committed[i].next()));
+    }
 
   merged_.clear();
-  for (auto& peer : peers_) {
-    const wire::Envelope e = expect(peer, wire::Envelope::kCommitted, "Committed");
+  for (std::size_t i = 0; i < peers_.size(); ++i) {
+    Peer& peer = peers_[i];
     peer.summary.clear();
     double busy = 0;  // the participant's own work in this increment [s]
-    for (const auto& [name, value] : e.committed().summary()) {
+    for (const auto& [name, value] : committed[i].summary()) {
       if (name.rfind("time.", 0) == 0) {
         if (name == "time.transport_s") {
           peer.phases["transport"] = value;  // cumulative
@@ -283,18 +316,26 @@ constexpr double kEquilibriumTolerance = 1e-5;
 // One Correction from every participant into the blocks (g, geometry, and S when sent); returns
 // the largest residual norm, and in `diverged` a participant's reason if it could not apply the
 // last correction.
-double Coupler::receiveCorrections(std::vector<CondensedSystem>& blocks, std::string& diverged) {
+double Coupler::receiveCorrections(std::vector<CondensedSystem>& blocks, std::string& diverged,
+                                   std::vector<wire::Committed>* committed) {
   double residual = 0;
   diverged.clear();
   for (std::size_t i = 0; i < peers_.size(); ++i) {
     const wire::Envelope e = expect(peers_[i], wire::Envelope::kCorrection, "Correction");
     const auto& c = e.correction();
+    if (committed) {
+      if (!c.has_committed())
+        throw UserError("protocol error: the last Correction from '" + peers_[i].role +
+                        "' at increment " + std::to_string(increment_) +
+                        " lacks the Committed asked for by CorrectionIncrement.next");
+      committed->push_back(c.committed());
+    }
     if (c.g_size() > 0 || c.geometry().points_size() > 0) {  // not residual-only
       blocks[i].g = toVector(c.g());
       blocks[i].geometry = fromWire(c.geometry());
     }
-    if (c.s().rows() > 0) {
-      blocks[i].S = fromWire(c.s());
+    if (c.s().rows() > 0 || c.s_sparse().rows() > 0) {
+      blocks[i].S = fromWire(c.s(), c.s_sparse());
       blocks[i].symmetric = c.symmetric();
     }
     residual = std::max(residual, c.residual_norm());
@@ -305,7 +346,8 @@ double Coupler::receiveCorrections(std::vector<CondensedSystem>& blocks, std::st
 
 // The correction's interface solve: the ties, the contact with the active points re-projected
 // and their whole gap, committed in full into the contact; sent to every participant.
-void Coupler::sendCorrection(const InterfaceSystem& correction, bool last) {
+void Coupler::sendCorrection(const InterfaceSystem& correction, bool last,
+                             const wire::BeginIncrement* next) {
   ContactContribution c = linearTies(correction, scene_.ties);
   if (contact_) {
     contact_->prepareCorrection(correction);
@@ -323,6 +365,7 @@ void Coupler::sendCorrection(const InterfaceSystem& correction, bool last) {
     assign(solution.dx[i], *a.mutable_dx());
     assign(contactForcesOf(correction, i), *a.mutable_contact_forces());
     a.set_last(last);
+    if (last && next) *a.mutable_next() = *next;
     peers_[i].channel->send(answer, increment_);
   }
 }
@@ -338,13 +381,15 @@ void Coupler::sendCorrection(const InterfaceSystem& correction, bool last) {
 // or a participant could not apply a correction; after k undone iterations in a row the next
 // 2^(k-1) increments (at most kMaxEquilibriumBackoff) do not iterate.
 Coupler::EquilibriumIteration Coupler::iterateEquilibrium(const InterfaceSystem& system,
-                                                          const std::vector<std::string>& tags) {
+                                                          const std::vector<std::string>& tags,
+                                                          const wire::BeginIncrement* next,
+                                                          std::vector<wire::Committed>& committed) {
   const auto start = std::chrono::steady_clock::now();
   EquilibriumIteration out;
   std::vector<CondensedSystem> blocks = system.blocks();
   std::vector<std::string> roles;
   for (const auto& peer : peers_) roles.push_back(peer.role);
-  out.residual_before = receiveCorrections(blocks, out.diverged);
+  out.residual_before = receiveCorrections(blocks, out.diverged, nullptr);
   double residual = out.residual_before;
   // Undone as a whole, not per correction: a single correction may raise the residual where
   // points change state, the next, with their new tangent, then removes it.
@@ -353,8 +398,11 @@ Coupler::EquilibriumIteration Coupler::iterateEquilibrium(const InterfaceSystem&
   for (int k = 0; k < scene_.numerics.equilibrium_iterations && residual > kEquilibriumTolerance &&
                   out.diverged.empty();
        ++k) {
-    sendCorrection(InterfaceSystem(roles, blocks), k + 1 == scene_.numerics.equilibrium_iterations);
-    residual = receiveCorrections(blocks, out.diverged);
+    // The last correction carries the next increment's load: its answers then carry the
+    // Committed and the next Condensed, and no Settle is needed unless the iteration is undone.
+    const bool last = k + 1 == scene_.numerics.equilibrium_iterations;
+    sendCorrection(InterfaceSystem(roles, blocks), last, next);
+    residual = receiveCorrections(blocks, out.diverged, last && next ? &committed : nullptr);
     ++out.accepted;
   }
   if (out.accepted > 0 && (!out.diverged.empty() || !(residual < out.residual_before))) {
@@ -362,12 +410,16 @@ Coupler::EquilibriumIteration Coupler::iterateEquilibrium(const InterfaceSystem&
     out.accepted = 0;
     if (contact_) contact_->restore(contact_before);
   }
-  wire::Envelope settle;
-  settle.mutable_settle()->set_revert(out.reverted);
-  for (const auto& tag : tags) settle.mutable_settle()->add_output_tags(tag);
-  for (std::size_t i = 0; i < peers_.size(); ++i) {
-    assign(contactForcesOf(system, i), *settle.mutable_settle()->mutable_contact_forces());
-    peers_[i].channel->send(settle, increment_);
+  if (out.reverted || committed.empty()) {
+    committed.clear();  // the answers' Committed described the undone state
+    wire::Envelope settle;
+    settle.mutable_settle()->set_revert(out.reverted);
+    for (const auto& tag : tags) settle.mutable_settle()->add_output_tags(tag);
+    if (next) *settle.mutable_settle()->mutable_next() = *next;
+    for (std::size_t i = 0; i < peers_.size(); ++i) {
+      assign(contactForcesOf(system, i), *settle.mutable_settle()->mutable_contact_forces());
+      peers_[i].channel->send(settle, increment_);
+    }
   }
   failed_iterations_ = out.reverted ? failed_iterations_ + 1 : 0;
   if (failed_iterations_ > 0)

@@ -77,11 +77,22 @@ class Coupler {
     std::string diverged;        // a participant could not apply the last one: why
     double seconds = 0;
   };
+  // `next` (the run goes on): the last CorrectionIncrement or the Settle carries the next
+  // increment's load. Fills `committed` when the last Corrections carried the Committed and no
+  // Settle was sent; else the Committed answers follow.
   EquilibriumIteration iterateEquilibrium(const InterfaceSystem& system,
-                                          const std::vector<std::string>& output_tags);
-  double receiveCorrections(std::vector<CondensedSystem>& blocks, std::string& diverged);
-  // `last`: no correction follows; the participants answer with their residual norm only.
-  void sendCorrection(const InterfaceSystem& correction, bool last);
+                                          const std::vector<std::string>& output_tags,
+                                          const wire::BeginIncrement* next,
+                                          std::vector<wire::Committed>& committed);
+  // `committed`: the Corrections must carry the Committed (answering a CorrectionIncrement
+  // with next); they are appended there.
+  double receiveCorrections(std::vector<CondensedSystem>& blocks, std::string& diverged,
+                            std::vector<wire::Committed>* committed);
+  // `last`: no correction follows; the participants answer with their residual norm only (and,
+  // when `next` is given, with the Committed and the next increment's Condensed).
+  void sendCorrection(const InterfaceSystem& correction, bool last,
+                      const wire::BeginIncrement* next);
+  wire::BeginIncrement trialLoad() const;  // the trial load of every increment
   // The contact's total forces on a participant's points (empty without contact).
   Eigen::VectorXd contactForcesOf(const InterfaceSystem& system, std::size_t participant) const;
   void progress(const StepDecision& decision, bool final);
@@ -99,6 +110,7 @@ class Coupler {
   SceneParameters scene_;
   CouplerOptions options_;
   std::vector<Peer> peers_;       // in the scene's participant order once all are admitted
+  std::vector<CondensedSystem> ahead_;  // the next increment's, sent with the Committed
   std::map<std::string, Peer> admitted_;
   std::unique_ptr<HistoryWriter> history_;
   std::unique_ptr<NodeToSegmentContact> contact_;

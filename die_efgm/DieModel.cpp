@@ -137,8 +137,19 @@ CondensedSystem DieModel::condense(const IncrementLoad& load) {
        outOfBalance() / correctionStepEstimate(last_r_min_);
   // die { tangent_reuse }: the last new tangent again, but not before the first one, nor while
   // the tangent is indefinite (factorised by LDL^T or LU: a new one every increment then).
-  if (tangent_age_ < parameters_.tangent_reuse && S_.rows() == Gm_.rows() &&
-      solver_.symmetry() == Symmetry::SymmetricPositiveDefinite) {
+  // Condensed again for the same increment (the coupler undid an equilibrium iteration after
+  // the die had condensed this increment ahead), the same plan as the first time.
+  if (load.increment != planned_increment_) {
+    planned_increment_ = load.increment;
+    plan_.tangent_age = tangent_age_;
+    plan_.indefinite = indefinite_tangent_;
+    plan_.reuse = tangent_age_ < parameters_.tangent_reuse && S_.rows() == Gm_.rows() &&
+                  solver_.symmetry() == Symmetry::SymmetricPositiveDefinite;
+    plan_.shift = interfaceShift();
+  }
+  tangent_age_ = plan_.tangent_age;
+  indefinite_tangent_ = plan_.indefinite;
+  if (plan_.reuse) {
     ++tangent_age_;
     return condenseWithLastTangent();
   }
@@ -168,7 +179,7 @@ CondensedSystem DieModel::condensedSystem(double assembly_seconds) {
 }
 
 // K at the current state, factorised, condensed with the right-hand side f_ (class comment).
-// The factorised matrix is K' = K + Gm^T D Gm (D = interfaceShift(), springs on the interface
+// The factorised matrix is K' = K + Gm^T D Gm (D = interfaceShift(), kept in plan_, springs on the
 // points): by the Woodbury identity (Gm K'^-1 Gm^T)^-1 = S + D exactly, so S = S' - D with
 // S' = (Gm K'^-1 Gm^T)^-1, and the recovery du = u0' + Y' S' (d - d0') (class comment).
 // K itself, whose top face is free, turns indefinite under the die's pressure (the rotational
@@ -180,7 +191,7 @@ CondensedSystem DieModel::condensedSystem(double assembly_seconds) {
 CondensedSystem DieModel::condenseTangent(const std::string& context) {
   const auto assembly_start = std::chrono::steady_clock::now();
   K_ = body_->assembleTangent(increment_);
-  shift_ = interfaceShift();
+  shift_ = plan_.shift;
   if (shift_.size()) addInterfaceSprings();
   const Eigen::SparseMatrix<double>& K = shift_.size() ? shifted_ : K_;
   const double assembly_seconds =

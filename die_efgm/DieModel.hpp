@@ -120,6 +120,17 @@ class DieModel final : public CoupledParticipant {
   double stroke_increment_ = 0;
   bool condensed_ = false, recovered_ = false;
   int tangent_age_ = 0;  // increments since the tangent was last assembled (tangent_reuse)
+  // What condense() decided for planned_increment_, from the state before it: condensed again
+  // for the same increment (an undone equilibrium iteration after the coupler had it condensed
+  // ahead, protocol version 3), the die decides exactly as the first time.
+  struct TangentPlan {
+    int tangent_age = 0;      // tangent_age_ before it
+    bool indefinite = false;  // indefinite_tangent_ before it
+    bool reuse = false;       // the last tangent again (tangent_reuse)
+    Eigen::VectorXd shift;    // D of a new tangent (interfaceShift() from the last S)
+  };
+  long planned_increment_ = 0;
+  TangentPlan plan_;
   bool indefinite_tangent_ = false;
   // Committed-state diagnostics.
   Eigen::VectorXd internal_force_;

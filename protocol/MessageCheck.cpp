@@ -36,6 +36,16 @@ class Checker {
            std::to_string(expected));
   }
 
+  // The triplets of a sparse matrix: three lists of one length, every index inside, finite.
+  void triplets(const wire::SparseMatrix& m, const std::string& field) const {
+    size(m.row_index_size(), m.values_size(), field + ".row_index");
+    size(m.col_index_size(), m.values_size(), field + ".col_index");
+    for (int i = 0; i < m.values_size(); ++i)
+      if (m.row_index(i) >= m.rows() || m.col_index(i) >= m.cols())
+        fail(field + " entry " + std::to_string(i) + " lies outside the matrix");
+    finite(m.values(), field + ".values");
+  }
+
   void geometry(const wire::InterfaceGeometry& g, const std::string& field, unsigned dofs,
                 unsigned points) const {
     size(g.points_size(), 2u * points, field + ".points");
@@ -44,12 +54,7 @@ class Checker {
     if (m.rows() != 2u * points || m.cols() != dofs)
       fail(field + ".g is " + std::to_string(m.rows()) + " x " + std::to_string(m.cols()) +
            ", expected " + std::to_string(2u * points) + " x " + std::to_string(dofs));
-    size(m.row_index_size(), m.values_size(), field + ".g.row_index");
-    size(m.col_index_size(), m.values_size(), field + ".g.col_index");
-    for (int i = 0; i < m.values_size(); ++i)
-      if (m.row_index(i) >= m.rows() || m.col_index(i) >= m.cols())
-        fail(field + ".g entry " + std::to_string(i) + " lies outside the matrix");
-    finite(m.values(), field + ".g.values");
+    triplets(m, field + ".g");
     for (const auto& s : g.surfaces()) {
       if (s.outward_side() != 1 && s.outward_side() != -1)
         fail(field + ".surfaces['" + s.name() + "'].outward_side must be +1 or -1");
@@ -59,6 +64,52 @@ class Checker {
                " of " + std::to_string(points));
     }
     if (g.dof_names_size() != 0) size(g.dof_names_size(), dofs, field + ".dof_names");
+  }
+
+  void shape(unsigned rows, unsigned cols, unsigned n, const std::string& field) const {
+    if (rows != n || cols != n)
+      fail(field + " is " + std::to_string(rows) + " x " + std::to_string(cols) + ", expected " +
+           std::to_string(n) + " x " + std::to_string(n));
+  }
+
+  // A condensed S sent as `s` (dense) or `s_sparse` (triplets), not both; returns false when
+  // neither is sent.
+  bool condensedMatrix(const wire::DenseMatrix& dense, const wire::SparseMatrix& sparse,
+                       const std::string& message, unsigned n) const {
+    const bool has_dense = dense.rows() != 0 || dense.cols() != 0;
+    const bool has_sparse = sparse.rows() != 0 || sparse.cols() != 0;
+    if (has_dense && has_sparse) fail(message + ".s and " + message + ".s_sparse are both sent");
+    if (has_dense) {
+      shape(dense.rows(), dense.cols(), n, message + ".s");
+      size(dense.values_size(), std::size_t(n) * n, message + ".s.values");
+      finite(dense.values(), message + ".s.values");
+    }
+    if (has_sparse) {
+      shape(sparse.rows(), sparse.cols(), n, message + ".s_sparse");
+      triplets(sparse, message + ".s_sparse");
+    }
+    return has_dense || has_sparse;
+  }
+
+  void begin(const wire::BeginIncrement& b, const std::string& field) const {
+    if (!std::isfinite(b.stroke_increment()) || !std::isfinite(b.pressure_increment()) ||
+        !std::isfinite(b.control_increment()))
+      fail(field + " has a non-finite trial increment");
+  }
+
+  void condensed(const wire::Condensed& c, const std::string& field) const {
+    const unsigned n = shape_.interface_dofs, m = shape_.points;
+    if (!condensedMatrix(c.s(), c.s_sparse(), field, n) && n > 0)
+      fail(field + ".s is 0 x 0 and " + field + ".s_sparse is empty: S is missing");
+    size(c.g_size(), n, field + ".g");
+    finite(c.g(), field + ".g");
+    geometry(c.geometry(), field + ".geometry", n, m);
+  }
+
+  void committed(const wire::Committed& c, const std::string& field) const {
+    for (const auto& [name, value] : c.summary())
+      if (!std::isfinite(value)) fail(field + ".summary['" + name + "'] is not finite");
+    if (c.has_next()) condensed(c.next(), field + ".next");
   }
 
   void body() const {
@@ -72,19 +123,9 @@ class Checker {
         if (h.geometry().points_size() % 2) fail("hello.geometry.points has an odd count");
         break;
       }
-      case wire::Envelope::kCondensed: {
-        const auto& c = envelope_.condensed();
-        if (c.s().rows() != n || c.s().cols() != n)
-          fail("condensed.s is " + std::to_string(c.s().rows()) + " x " +
-               std::to_string(c.s().cols()) + ", expected " + std::to_string(n) + " x " +
-               std::to_string(n));
-        size(c.s().values_size(), std::size_t(n) * n, "condensed.s.values");
-        finite(c.s().values(), "condensed.s.values");
-        size(c.g_size(), n, "condensed.g");
-        finite(c.g(), "condensed.g");
-        geometry(c.geometry(), "condensed.geometry", n, m);
+      case wire::Envelope::kCondensed:
+        condensed(envelope_.condensed(), "condensed");
         break;
-      }
       case wire::Envelope::kInterfaceIncrement: {
         const auto& i = envelope_.interface_increment();
         size(i.dx_size(), n, "interface_increment.dx");
@@ -104,13 +145,9 @@ class Checker {
         for (const auto& [name, value] : envelope_.limits().quantity_increments())
           if (!std::isfinite(value)) fail("limits.quantity_increments['" + name + "'] is not finite");
         break;
-      case wire::Envelope::kBeginIncrement: {
-        const auto& b = envelope_.begin_increment();
-        if (!std::isfinite(b.stroke_increment()) || !std::isfinite(b.pressure_increment()) ||
-            !std::isfinite(b.control_increment()))
-          fail("begin_increment has a non-finite trial increment");
+      case wire::Envelope::kBeginIncrement:
+        begin(envelope_.begin_increment(), "begin_increment");
         break;
-      }
       case wire::Envelope::kCommit:
         if (!(envelope_.commit().r_min() > 0) || !(envelope_.commit().r_min() <= 1))
           fail("commit.r_min = " + std::to_string(envelope_.commit().r_min()) +
@@ -118,6 +155,7 @@ class Checker {
         if (shape_.known && envelope_.commit().contact_forces_size() != 0)
           size(envelope_.commit().contact_forces_size(), 2u * m, "commit.contact_forces");
         finite(envelope_.commit().contact_forces(), "commit.contact_forces");
+        if (envelope_.commit().has_next()) begin(envelope_.commit().next(), "commit.next");
         break;
       case wire::Envelope::kCorrection: {
         const auto& c = envelope_.correction();
@@ -127,14 +165,8 @@ class Checker {
           geometry(c.geometry(), "correction.geometry", n, m);
         }
         if (!std::isfinite(c.residual_norm())) fail("correction.residual_norm is not finite");
-        if (c.s().rows() != 0 || c.s().cols() != 0) {
-          if (c.s().rows() != n || c.s().cols() != n)
-            fail("correction.s is " + std::to_string(c.s().rows()) + " x " +
-                 std::to_string(c.s().cols()) + ", expected " + std::to_string(n) + " x " +
-                 std::to_string(n) + " or empty");
-          size(c.s().values_size(), std::size_t(n) * n, "correction.s.values");
-          finite(c.s().values(), "correction.s.values");
-        }
+        condensedMatrix(c.s(), c.s_sparse(), "correction", n);  // neither: the increment's S
+        if (c.has_committed()) committed(c.committed(), "correction.committed");
         break;
       }
       case wire::Envelope::kCorrectionIncrement: {
@@ -144,16 +176,20 @@ class Checker {
         if (i.contact_forces_size() != 0)
           size(i.contact_forces_size(), 2u * m, "correction_increment.contact_forces");
         finite(i.contact_forces(), "correction_increment.contact_forces");
+        if (i.has_next()) {
+          if (!i.last()) fail("correction_increment.next is sent without last");
+          begin(i.next(), "correction_increment.next");
+        }
         break;
       }
       case wire::Envelope::kSettle:
         if (envelope_.settle().contact_forces_size() != 0)
           size(envelope_.settle().contact_forces_size(), 2u * m, "settle.contact_forces");
         finite(envelope_.settle().contact_forces(), "settle.contact_forces");
+        if (envelope_.settle().has_next()) begin(envelope_.settle().next(), "settle.next");
         break;
       case wire::Envelope::kCommitted:
-        for (const auto& [name, value] : envelope_.committed().summary())
-          if (!std::isfinite(value)) fail("committed.summary['" + name + "'] is not finite");
+        committed(envelope_.committed(), "committed");
         break;
       case wire::Envelope::BODY_NOT_SET:
         fail("the envelope has no body");

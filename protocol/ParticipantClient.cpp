@@ -69,76 +69,20 @@ std::string ParticipantClient::connect(const CoupledParticipant& participant) {
 long ParticipantClient::exchange(CoupledParticipant& participant) {
   participant_ = &participant;
   try {
-    double assembly_s = -1;
+    wire::Envelope e = expect(wire::Envelope::kBeginIncrement, "BeginIncrement");
     for (;;) {
-      const wire::Envelope begin = expect(wire::Envelope::kBeginIncrement, "BeginIncrement");
-      if (begin.has_finish()) return increment_;
-      increment_ = static_cast<long>(begin.increment());
-      const auto& b = begin.begin_increment();
-
-      auto start = std::chrono::steady_clock::now();
-      const CondensedSystem system =
-          participant.condense({increment_, b.stroke_increment(), b.pressure_increment(),
-                                b.control_increment()});
-      const double t_condense = secondsSince(start);
-      wire::Envelope condensed;
-      auto& c = *condensed.mutable_condensed();
-      toWire(system.S, *c.mutable_s());
-      assign(system.g, *c.mutable_g());
-      toWire(system.geometry, *c.mutable_geometry());
-      c.set_symmetric(system.symmetric);
-      assembly_s = system.assembly_seconds;
-      channel_.send(condensed, increment_);
-
-      const wire::Envelope answer =
-          expect(wire::Envelope::kInterfaceIncrement, "InterfaceIncrement");
-      start = std::chrono::steady_clock::now();
-      const Recovery recovery = participant.recover(toVector(answer.interface_increment().dx()));
-      const double t_recover = secondsSince(start);
-      wire::Envelope limits;
-      for (const auto& limit : recovery.limits) {
-        auto& l = *limits.mutable_limits()->add_limits();
-        l.set_value(limit.value);
-        l.set_kind(limit.kind);
-        l.set_where(limit.where);
-        l.set_r(limit.location.x());
-        l.set_z(limit.location.y());
+      if (e.has_finish()) return increment_;
+      increment_ = static_cast<long>(e.increment());
+      if (e.has_begin_increment()) {
+        wire::Envelope condensed;
+        condense(increment_, e.begin_increment(), *condensed.mutable_condensed());
+        channel_.send(condensed, increment_);
+        e = expect(wire::Envelope::kInterfaceIncrement, "InterfaceIncrement");
       }
-      for (const auto& [name, value] : recovery.quantity_increments)
-        (*limits.mutable_limits()->mutable_quantity_increments())[name] = value;
-      channel_.send(limits, increment_);
-
-      const wire::Envelope commit = expect(wire::Envelope::kCommit, "Commit");
-      start = std::chrono::steady_clock::now();
-      Summary summary = participant.commit(commit.commit().r_min());
-      if (commit.commit().contact_forces_size() > 0)
-        participant.setContactForces(toVector(commit.commit().contact_forces()));
-      std::vector<std::string> tags(commit.commit().output_tags().begin(),
-                                    commit.commit().output_tags().end());
-      double t_iteration = 0;  // wall time of the iteration, waiting for the coupler included
-      if (commit.commit().equilibrium_iteration()) {
-        const auto iteration_start = std::chrono::steady_clock::now();
-        const double waited = channel_.secondsWaiting();
-        tags = iterateEquilibrium(participant);
-        Summary current = participant.currentSummary();
-        for (auto& [name, value] : current) summary[name] = value;
-        t_iteration = secondsSince(iteration_start);
-        // The participant's own work in it (its waiting is in time.transport_s).
-        summary["time.equilibrium_s"] = t_iteration - (channel_.secondsWaiting() - waited);
-      }
-      for (const auto& tag : tags) participant.writeOutput({tag, output_folder_});
-      if (assembly_s >= 0) {
-        summary["time.assembly_s"] = assembly_s;
-        summary["time.condensation_s"] = std::max(0.0, t_condense - assembly_s);
-      } else {
-        summary["time.condense_s"] = t_condense;
-      }
-      summary["time.recover_s"] = t_recover;
-      summary["time.commit_s"] = secondsSince(start) - t_iteration;
-      summary["time.transport_s"] = channel_.secondsWaiting();
-      wire::Envelope committed;
-      for (const auto& [name, value] : summary) (*committed.mutable_committed()->mutable_summary())[name] = value;
-      channel_.send(committed, increment_);
+      // else: e is the InterfaceIncrement of the increment condensed with the last Committed
+      times_ = next_times_;
+      next_times_ = Times{};
+      e = serveIncrement(e);
     }
   } catch (const PeerLost&) {
     throw;
@@ -154,8 +98,93 @@ long ParticipantClient::exchange(CoupledParticipant& participant) {
   }
 }
 
-// Correction -> (CorrectionIncrement -> Correction)* -> Settle; returns Settle's output tags.
-std::vector<std::string> ParticipantClient::iterateEquilibrium(CoupledParticipant& participant) {
+void ParticipantClient::condense(long k, const wire::BeginIncrement& b, wire::Condensed& c) {
+  const auto start = std::chrono::steady_clock::now();
+  const CondensedSystem system = participant_->condense(
+      {k, b.stroke_increment(), b.pressure_increment(), b.control_increment()});
+  // Summed: a condensation done again after a reverted iteration counts with the first one.
+  next_times_.condense += secondsSince(start);
+  if (system.assembly_seconds >= 0)
+    next_times_.assembly = std::max(0.0, next_times_.assembly) + system.assembly_seconds;
+  c.Clear();
+  toWire(system.S, *c.mutable_s(), *c.mutable_s_sparse());
+  assign(system.g, *c.mutable_g());
+  toWire(system.geometry, *c.mutable_geometry());
+  c.set_symmetric(system.symmetric);
+}
+
+wire::Envelope ParticipantClient::serveIncrement(const wire::Envelope& answer) {
+  auto start = std::chrono::steady_clock::now();
+  const Recovery recovery = participant_->recover(toVector(answer.interface_increment().dx()));
+  times_.recover = secondsSince(start);
+  wire::Envelope limits;
+  for (const auto& limit : recovery.limits) {
+    auto& l = *limits.mutable_limits()->add_limits();
+    l.set_value(limit.value);
+    l.set_kind(limit.kind);
+    l.set_where(limit.where);
+    l.set_r(limit.location.x());
+    l.set_z(limit.location.y());
+  }
+  for (const auto& [name, value] : recovery.quantity_increments)
+    (*limits.mutable_limits()->mutable_quantity_increments())[name] = value;
+  channel_.send(limits, increment_);
+
+  const wire::Envelope e = expect(wire::Envelope::kCommit, "Commit");
+  const auto& commit = e.commit();
+  start = std::chrono::steady_clock::now();
+  Summary summary = participant_->commit(commit.r_min());
+  if (commit.contact_forces_size() > 0)
+    participant_->setContactForces(toVector(commit.contact_forces()));
+  if (commit.equilibrium_iteration()) {
+    times_.commit = secondsSince(start);
+    return iterateEquilibrium(std::move(summary));
+  }
+  for (const auto& tag : commit.output_tags()) participant_->writeOutput({tag, output_folder_});
+  times_.commit = secondsSince(start);
+  return sendCommitted(std::move(summary), commit.has_next() ? &commit.next() : nullptr);
+}
+
+void ParticipantClient::fillCommitted(Summary summary, const wire::BeginIncrement* next,
+                                      wire::Committed& out) {
+  if (times_.assembly >= 0) {
+    summary["time.assembly_s"] = times_.assembly;
+    summary["time.condensation_s"] = std::max(0.0, times_.condense - times_.assembly);
+  } else {
+    summary["time.condense_s"] = times_.condense;
+  }
+  summary["time.recover_s"] = times_.recover;
+  summary["time.commit_s"] = times_.commit;
+  if (times_.equilibrium >= 0) summary["time.equilibrium_s"] = times_.equilibrium;
+  summary["time.transport_s"] = channel_.secondsWaiting();
+  out.Clear();
+  for (const auto& [name, value] : summary) (*out.mutable_summary())[name] = value;
+  if (next) condense(increment_ + 1, *next, *out.mutable_next());
+}
+
+wire::Envelope ParticipantClient::sendCommitted(Summary summary, const wire::BeginIncrement* next) {
+  wire::Envelope committed;
+  fillCommitted(std::move(summary), next, *committed.mutable_committed());
+  channel_.send(committed, increment_);
+  if (next) return expect(wire::Envelope::kInterfaceIncrement, "InterfaceIncrement");
+  return expect(wire::Envelope::kBeginIncrement, "BeginIncrement");  // or Finish
+}
+
+// Correction -> (CorrectionIncrement -> Correction)* -> Settle -> Committed, or, when the last
+// CorrectionIncrement carries the next increment's load, its Correction carries the Committed
+// and the next Condensed, and the increment is settled unless a Settle (revert) follows.
+wire::Envelope ParticipantClient::iterateEquilibrium(Summary summary) {
+  CoupledParticipant& participant = *participant_;
+  const auto iteration_start = std::chrono::steady_clock::now();
+  const double waited = channel_.secondsWaiting();
+  // The participant's own work in it (its waiting is in time.transport_s; a condensation of
+  // the next increment is in that increment's times).
+  auto settled = [&] {
+    for (auto& [name, value] : participant.currentSummary()) summary[name] = value;
+    times_.equilibrium =
+        secondsSince(iteration_start) - (channel_.secondsWaiting() - waited) - next_times_.condense;
+    return summary;
+  };
   std::string diverged;
   bool last = false;  // the coupler asks for the residual only
   for (;;) {
@@ -170,34 +199,50 @@ std::vector<std::string> ParticipantClient::iterateEquilibrium(CoupledParticipan
       toWire(system.geometry, *c.mutable_geometry());
       c.set_residual_norm(system.residual_norm);
       if (system.S) {
-        toWire(*system.S, *c.mutable_s());
+        toWire(*system.S, *c.mutable_s(), *c.mutable_s_sparse());
         c.set_symmetric(system.symmetric);
       }
     }
-    channel_.send(correction, increment_);
-
-    const wire::Envelope e = channel_.receive(timeout_s_);
-    check(e, {wire::Envelope::kCorrectionIncrement, wire::Envelope::kSettle},
-          "CorrectionIncrement or Settle");
+    wire::Envelope e;
+    if (last && next_ahead_) {  // settled unless the coupler undoes the iteration
+      fillCommitted(settled(), &*next_ahead_, *c.mutable_committed());
+      channel_.send(correction, increment_);
+      e = channel_.receive(timeout_s_);
+      check(e, {wire::Envelope::kInterfaceIncrement, wire::Envelope::kSettle},
+            "InterfaceIncrement or Settle");
+      if (e.has_interface_increment()) return e;
+    } else {
+      channel_.send(correction, increment_);
+      e = channel_.receive(timeout_s_);
+      check(e, {wire::Envelope::kCorrectionIncrement, wire::Envelope::kSettle},
+            "CorrectionIncrement or Settle");
+    }
     if (e.has_correction_increment()) {
-      last = e.correction_increment().last();
+      const auto& increment = e.correction_increment();
+      last = increment.last();
+      next_ahead_.reset();
+      if (increment.has_next()) next_ahead_ = increment.next();
       try {
-        participant.applyCorrection(toVector(e.correction_increment().dx()));
+        participant.applyCorrection(toVector(increment.dx()));
       } catch (const NumericalBreakdown& breakdown) {
         // The committed trial's state is intact: the iteration diverged, not the run.
         participant.revertCorrection();
         diverged = breakdown.what();
         continue;
       }
-      if (e.correction_increment().contact_forces_size() > 0)
-        participant.setContactForces(toVector(e.correction_increment().contact_forces()));
+      if (increment.contact_forces_size() > 0)
+        participant.setContactForces(toVector(increment.contact_forces()));
       continue;
     }
+    next_ahead_.reset();
     const auto& settle = e.settle();
     if (settle.revert()) participant.revertCorrection();
     if (settle.contact_forces_size() > 0)
       participant.setContactForces(toVector(settle.contact_forces()));
-    return {settle.output_tags().begin(), settle.output_tags().end()};
+    const auto output_start = std::chrono::steady_clock::now();
+    for (const auto& tag : settle.output_tags()) participant.writeOutput({tag, output_folder_});
+    times_.commit += secondsSince(output_start);
+    return sendCommitted(settled(), settle.has_next() ? &settle.next() : nullptr);
   }
 }
 

@@ -201,6 +201,42 @@ TEST(DieModel, TangentReuseKeepsTheCondensationExactForTheLaggedTangent) {
   }
 }
 
+// Protocol version 3 condenses the next increment ahead, before the coupler decides whether it
+// undoes the equilibrium iteration; when it does, the die returns to its committed trial's state
+// and condenses that increment again. Reference: a twin die that never condensed ahead. The two
+// must agree bitwise (same tangent decision, same state), on increments that reuse the tangent
+// and on those that assemble a new one (tangent_reuse 2: a new one every third increment).
+TEST(DieModel, CondensingAgainAfterAnUndoneIterationEqualsCondensingOnce) {
+  SceneParameters scene = sceneA(12, 10);
+  scene.die->meshfree.integration = DieIntegration::StabilizedNodal;
+  scene.die->meshfree.nodal_stabilization = 1.5;
+  scene.die->tangent_reuse = 2;
+  DieModel ahead(scene), once(scene);
+  IncrementLoad load;
+  load.stroke_increment = 0.2;
+  load.increment = 1;
+  CondensedSystem system = once.condense(load);
+  ahead.condense(load);
+  for (int k = 1; k <= 7; ++k) {
+    const Eigen::VectorXd d = plateAnswer(system, 1e3);
+    for (DieModel* die : {&ahead, &once}) {
+      die->recover(d);
+      die->commit(1.0);
+      (void)die->condenseCorrection();
+      die->applyCorrection(1e-3 * d);  // an iteration that the coupler will undo
+    }
+    load.increment = k + 1;
+    const CondensedSystem void_ahead = ahead.condense(load);  // at the corrected state
+    ahead.revertCorrection();
+    once.revertCorrection();
+    const CondensedSystem again = ahead.condense(load);
+    system = once.condense(load);
+    EXPECT_GT((void_ahead.g - system.g).norm(), 0.0) << "the undone correction changed nothing";
+    EXPECT_EQ((again.S - system.S).norm(), 0.0) << "increment " << k + 1;
+    EXPECT_EQ((again.g - system.g).norm(), 0.0) << "increment " << k + 1;
+  }
+}
+
 TEST(DieModel, SceneAInterfaceSummaryAndOutput) {
   DieModel die(sceneA());
   const InterfaceGeometry g = die.interfaceGeometry();

@@ -34,10 +34,16 @@ class ScriptedChain : public SpringChain {
   ScriptedChain(const SpringChainParameters& p, long from, Script after)
       : SpringChain(p), from_(from), after_(after) {}
 
+  // The maps count per committed increment: since protocol version 3 the next increment is
+  // condensed before this one's iteration is settled.
   CondensedSystem condense(const IncrementLoad& load) override {
-    increment_ = load.increment;
-    residual_ = 0.1;
+    trial_increment_ = load.increment;
     return SpringChain::condense(load);
+  }
+  Summary commit(double r_min) override {
+    increment_ = trial_increment_;
+    residual_ = 0.1;
+    return SpringChain::commit(r_min);
   }
   CorrectionSystem condenseCorrection() override {
     CorrectionSystem c = SpringChain::condenseCorrection();  // g = 0
@@ -62,7 +68,7 @@ class ScriptedChain : public SpringChain {
  private:
   long from_;
   Script after_;
-  long increment_ = 0;
+  long trial_increment_ = 0, increment_ = 0;
   double residual_ = 0.1;
 };
 

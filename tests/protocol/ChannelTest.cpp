@@ -157,10 +157,105 @@ TYPED_TEST(ChannelTest, CorrectionSizesAreChecked) {
     FAIL() << "accepted a 3 x 3 correction.s from a peer with n = 2";
   } catch (const UserError& error) {
     const std::string what = error.what();
-    EXPECT_NE(what.find("correction.s is 3 x 3, expected 2 x 2 or empty"), std::string::npos)
-        << what;
+    EXPECT_NE(what.find("correction.s is 3 x 3, expected 2 x 2"), std::string::npos) << what;
     EXPECT_NE(what.find("increment 7"), std::string::npos) << what;
   }
+}
+
+// A banded S (the sheet's: every DOF an interface DOF) goes as triplets, a full one row-major;
+// both arrive bit for bit. Reference: the matrices sent.
+TYPED_TEST(ChannelTest, BandedSTravelsAsTripletsAndExactly) {
+  Link link = TypeParam::connect();
+  wire::Envelope e = condensed(2, 3);
+  auto& c = *e.mutable_condensed();
+  const Eigen::MatrixXd banded = (Eigen::MatrixXd(2, 2) << 4.0 / 3.0, 0.0, 0.0, -1e-300).finished();
+  toWire(banded, *c.mutable_s(), *c.mutable_s_sparse());
+  EXPECT_EQ(c.s().values_size(), 0);
+  EXPECT_EQ(c.s_sparse().values_size(), 2);
+  link.participant->send(e, 3);
+  wire::Envelope got = link.coupler->receive(5.0);
+  EXPECT_EQ(fromWire(got.condensed().s(), got.condensed().s_sparse()), banded);
+  const Eigen::MatrixXd full = (Eigen::MatrixXd(2, 2) << 1.0, 0.1, 0.0, 2.0).finished();
+  toWire(full, *c.mutable_s(), *c.mutable_s_sparse());  // 3 of 4 non-zero: dense
+  EXPECT_EQ(c.s_sparse().values_size(), 0);
+  link.participant->send(e, 3);
+  got = link.coupler->receive(5.0);
+  EXPECT_EQ(fromWire(got.condensed().s(), got.condensed().s_sparse()), full);
+}
+
+// The checks a Condensed gets, it gets also inside a Committed (the next increment's, protocol
+// version 3), with the field named by its path; and S sent twice or outside is rejected.
+TYPED_TEST(ChannelTest, CondensedInsideCommittedIsCheckedNamingItsPath) {
+  auto rejects = [](const wire::Envelope& e, const std::string& expected) {
+    Link link = TypeParam::connect();
+    link.participant->send(e, 5);
+    try {
+      link.coupler->receive(5.0);
+      ADD_FAILURE() << "accepted, expected: " << expected;
+    } catch (const UserError& error) {
+      EXPECT_NE(std::string(error.what()).find(expected), std::string::npos) << error.what();
+      EXPECT_NE(std::string(error.what()).find("increment 5"), std::string::npos) << error.what();
+    }
+  };
+  wire::Envelope committed;
+  (*committed.mutable_committed()->mutable_summary())["h"] = 1.0;
+  *committed.mutable_committed()->mutable_next() = condensed(3, 3).condensed();
+  rejects(committed, "committed.next.s is 3 x 3, expected 2 x 2");
+  *committed.mutable_committed()->mutable_next() = condensed(2, 3).condensed();
+  committed.mutable_committed()->mutable_next()->set_g(0, std::nan(""));
+  rejects(committed, "committed.next.g[0] is not finite");
+
+  wire::Envelope both = condensed(2, 3);
+  Eigen::SparseMatrix<double> identity(2, 2);
+  identity.setIdentity();
+  toWire(identity, *both.mutable_condensed()->mutable_s_sparse());
+  rejects(both, "condensed.s and condensed.s_sparse are both sent");
+  wire::Envelope outside = condensed(2, 3);
+  auto& sparse = *outside.mutable_condensed()->mutable_s_sparse();
+  toWire(Eigen::MatrixXd::Identity(2, 2), *outside.mutable_condensed()->mutable_s(), sparse);
+  sparse.set_row_index(1, 2);
+  rejects(outside, "condensed.s_sparse entry 1 lies outside the matrix");
+
+  wire::Envelope correction;
+  auto& c = *correction.mutable_correction();
+  c.set_residual_norm(1e-3);
+  *c.mutable_committed() = committed.committed();
+  c.mutable_committed()->mutable_next()->set_g(0, 1.0);
+  c.mutable_committed()->mutable_next()->clear_s();
+  rejects(correction,
+          "correction.committed.next.s is 0 x 0 and correction.committed.next.s_sparse is empty");
+}
+
+// `next` rides only on the last correction (protocol version 3); its trial load is checked.
+TYPED_TEST(ChannelTest, NextLoadOnlyWithTheLastCorrection) {
+  Link link = TypeParam::connect();
+  wire::Envelope e;
+  auto& i = *e.mutable_correction_increment();
+  i.add_dx(0.0);
+  i.add_dx(0.0);
+  i.mutable_next()->set_stroke_increment(1.0);
+  link.coupler->send(e, 9);
+  EXPECT_THROW(
+      {
+        try {
+          link.participant->receive(5.0);
+        } catch (const UserError& error) {
+          EXPECT_NE(
+              std::string(error.what()).find("correction_increment.next is sent without last"),
+              std::string::npos)
+              << error.what();
+          throw;
+        }
+      },
+      UserError);
+  i.set_last(true);
+  link.coupler->send(e, 9);
+  EXPECT_TRUE(link.participant->receive(5.0).correction_increment().has_next());
+  wire::Envelope commit;
+  commit.mutable_commit()->set_r_min(0.5);
+  commit.mutable_commit()->mutable_next()->set_stroke_increment(std::nan(""));
+  link.coupler->send(commit, 9);
+  EXPECT_THROW(link.participant->receive(5.0), UserError);
 }
 
 TYPED_TEST(ChannelTest, NonFiniteNumbersAreRejectedNamingTheEntry) {
