@@ -375,15 +375,31 @@ def overhead(args):
     path = os.path.join(folder, "scene.textproto")
     with open(path, "w") as f:
         f.write(text_format.MessageToString(s))
-    log("three processes against in-process (bench_coupled_run)")
-    proc = subprocess.run([exe, "--benchmark_format=json"], capture_output=True, text=True,
-                          env=dict(os.environ, FLEXDIE_BENCH_SCENE=path))
-    try:
-        data = json.loads(proc.stdout)
-    except ValueError:
+    # The machine's speed drifts by +-20 % within minutes: the runs alternate, round after round,
+    # and each round's three-process time is compared with its own in-process time.
+    rounds = int(os.environ.get("FLEXDIE_BENCH_ROUNDS", "5"))
+    runs = ["InProcessMemory", "InProcessZmqInproc", "ThreeProcesses"]
+    times = {r: [] for r in runs}
+    log("three processes against in-process (bench_coupled_run, %d alternated rounds)" % rounds)
+    for _ in range(rounds):
+        for run in runs:
+            proc = subprocess.run([exe, "--benchmark_format=json", "--benchmark_filter=^BM_%s/" % run],
+                                  capture_output=True, text=True,
+                                  env=dict(os.environ, FLEXDIE_BENCH_SCENE=path, OMP_THREAD_LIMIT="1"))
+            try:
+                data = json.loads(proc.stdout)
+            except ValueError:
+                return []
+            times[run] += [b["real_time"] for b in data.get("benchmarks", [])]
+    if not all(len(times[r]) == rounds for r in runs):
         return []
-    out = [{"run": b["name"].split("/")[0].replace("BM_", ""), "wall_ms": "%.0f" % b["real_time"]}
-           for b in data.get("benchmarks", [])]
+    out = []
+    for run in runs:
+        ratios = sorted(t / m for t, m in zip(times[run], times["InProcessMemory"]))
+        out.append({"run": run, "wall_ms": "%.0f" % sorted(times[run])[rounds // 2],
+                    "wall_ms_min": "%.0f" % min(times[run]), "wall_ms_max": "%.0f" % max(times[run]),
+                    "ratio_median": "%.3f" % ratios[rounds // 2], "ratio_min": "%.3f" % ratios[0],
+                    "ratio_max": "%.3f" % ratios[-1], "rounds": str(rounds)})
     write_csv(os.path.join(args.output, "overhead.csv"), out)
     return out
 
@@ -450,10 +466,12 @@ def write_docs(args, rows, hard, coupling, over):
     cpu = next((l.split(":", 1)[1].strip() for l in open("/proc/cpuinfo") if l.startswith("model name")), "?")
     commit = subprocess.run(["git", "-C", ROOT, "rev-parse", "--short", "HEAD"], capture_output=True,
                             text=True).stdout.strip()
-    lines.append("Measured by `./flexdie bench%s` on %s (commit %s): %s, %d cores, %s, Python %s. "
+    lines.append("%s `./flexdie bench%s` on %s (commit %s): %s, %d cores, %s, Python %s. "
                  "One flexdie run at a time; wall times of whole three-process runs." %
-                 (" " + " ".join(args.passed) if args.passed else "", datetime.date.today().isoformat(), commit,
-                  cpu, os.cpu_count(), platform.platform(terse=True), platform.python_version()))
+                 ("Rebuilt from the runs stored in bench/ (only the missing ones were run now) by" if args.reuse
+                  else "Measured by", " " + " ".join(args.passed) if args.passed else "",
+                  datetime.date.today().isoformat(), commit, cpu, os.cpu_count(), platform.platform(terse=True),
+                  platform.python_version()))
     lines.append("")
     for key in sorted({r["scene"] for r in rows}):
         sel = [r for r in rows if r["scene"] == key]
@@ -506,10 +524,15 @@ def write_docs(args, rows, hard, coupling, over):
         lines += ["", "Per increment against h: `bench/coupling_A.png`, `bench/coupling_B.png`; every column "
                   "per increment in the runs' history.csv (`bench/runs/*_coupling/`).", ""]
     if over:
-        base = next((float(o["wall_ms"]) for o in over if o["run"] == "InProcessMemory"), None)
-        lines += ["Three processes against one (`build/bin/bench_coupled_run`, scene A to h = %g, 3 runs each): " %
-                  COMPARE_H + ", ".join("%s %s ms%s" % (o["run"], o["wall_ms"], " (%+.1f %%)" % (
-                      100 * (float(o["wall_ms"]) / base - 1)) if base else "") for o in over) + ".", ""]
+        lines += ["Three processes against one (`build/bin/bench_coupled_run`, scene A to h = %g, 3 runs "
+                  "each, %s alternated rounds; median, range, and the median of each round's ratio to its "
+                  "own in-process run): " % (COMPARE_H, over[0].get("rounds", "1")) + "; ".join(
+                      "%s %s ms (%s-%s)%s" % (o["run"], o["wall_ms"], o.get("wall_ms_min", o["wall_ms"]),
+                                               o.get("wall_ms_max", o["wall_ms"]),
+                                               "" if o["run"] == "InProcessMemory" else ", %+.0f %% (%+.0f to %+.0f %%)" % (
+                                                   100 * (float(o["ratio_median"]) - 1), 100 * (float(o["ratio_min"]) - 1),
+                                                   100 * (float(o["ratio_max"]) - 1)))
+                      for o in over if "ratio_median" in o) + ".", ""]
     lines.append(END)
     path = os.path.join(ROOT, "docs", "validation.md")
     text = open(path).read()

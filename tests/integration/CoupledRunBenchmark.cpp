@@ -2,10 +2,13 @@
 // in one process. Both run the scene given by FLEXDIE_BENCH_SCENE (default: coarse scene A,
 // tests/integration/scenes/coarse_scene_a.textproto) to its end: in-process with in-memory
 // channels, in-process with ZeroMQ inproc://, and flexdie-coupler --launch (three processes over
-// ipc://). Each iteration is a whole run; `./flexdie bench` reads the JSON output.
+// ipc://). Each iteration is a whole run (3, or FLEXDIE_BENCH_ITERATIONS: 1 lets a script alternate
+// single runs, the fairest comparison on a machine whose speed drifts); `./flexdie bench` reads the
+// JSON output.
 #include <benchmark/benchmark.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
@@ -56,9 +59,14 @@ void BM_ThreeProcesses(benchmark::State& state) {
     if (std::system(command.c_str()) != 0) state.SkipWithError("flexdie-coupler failed");
 }
 
+int iterations() {
+  const char* n = std::getenv("FLEXDIE_BENCH_ITERATIONS");
+  return n ? std::max(1, std::atoi(n)) : 3;
+}
+
 }  // namespace
 
-BENCHMARK(BM_InProcessMemory)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
-BENCHMARK(BM_InProcessZmqInproc)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
-BENCHMARK(BM_ThreeProcesses)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
+BENCHMARK(BM_InProcessMemory)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(iterations());
+BENCHMARK(BM_InProcessZmqInproc)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(iterations());
+BENCHMARK(BM_ThreeProcesses)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(iterations());
 BENCHMARK_MAIN();
