@@ -1,7 +1,9 @@
 // The coupler's increment loop (ARCHITECTURE.md): lockstep over all participants,
 //   BeginIncrement -> Condensed (S_i, g_i, geometry) -> interface solve -> InterfaceIncrement
 //   -> Limits -> r_min = min(1, limits, r_out) -> Commit -> Committed -> history row,
-// until the scene's end condition. Transport-agnostic: it talks to Channels, so the same class
+// until the scene's end condition. From the second increment on, the Condensed comes with the
+// last increment's Committed (protocol version 3: the Commit, last CorrectionIncrement or Settle
+// carries the next trial load), so an increment costs two round trips, not three. Transport-agnostic: it talks to Channels, so the same class
 // runs three processes (ZeroMQ ipc/tcp), threads of one process (inproc), or anything else.
 #pragma once
 

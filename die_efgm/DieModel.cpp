@@ -352,6 +352,7 @@ Summary DieModel::commit(double r_min) {
   lambda_ += r_min * dlambda_;
   internal_force_ = body_->internalForce();
   condensed_ = recovered_ = false;
+  planned_increment_ = 0;  // the next condense() plans anew (TangentPlan: only a redo repeats)
   return summary();
 }
 

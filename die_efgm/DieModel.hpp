@@ -121,8 +121,9 @@ class DieModel final : public CoupledParticipant {
   bool condensed_ = false, recovered_ = false;
   int tangent_age_ = 0;  // increments since the tangent was last assembled (tangent_reuse)
   // What condense() decided for planned_increment_, from the state before it: condensed again
-  // for the same increment (an undone equilibrium iteration after the coupler had it condensed
-  // ahead, protocol version 3), the die decides exactly as the first time.
+  // for the same increment without a commit in between (an undone equilibrium iteration after
+  // the coupler had it condensed ahead, protocol version 3), the die decides exactly as the
+  // first time.
   struct TangentPlan {
     int tangent_age = 0;      // tangent_age_ before it
     bool indefinite = false;  // indefinite_tangent_ before it
