@@ -242,14 +242,6 @@ void Coupler::step(RMinimumControl& control, bool& ends) {
   if (committed.empty())
     for (auto& peer : peers_)
       committed.push_back(expect(peer, wire::Envelope::kCommitted, "Committed").committed());
-  if (goes_on)
-    for (std::size_t i = 0; i < peers_.size(); ++i) {
-      if (!committed[i].has_next())
-        throw UserError("protocol error: the Committed from '" + peers_[i].role +
-                        "' at increment " + std::to_string(increment_) +
-                        " lacks the next increment's Condensed (next)");
-      ahead_.push_back(condensedOf(committed[i].next()));
-    }
 
   merged_.clear();
   for (std::size_t i = 0; i < peers_.size(); ++i) {
@@ -300,6 +292,15 @@ void Coupler::step(RMinimumControl& control, bool& ends) {
   history_->write(increment_, merged_, decision.r_min, decision.controlling);
   progress(decision, ends);
   checkPenetration();
+  // The next increment's Condensed; a participant that could not condense it has answered
+  // without it and sends Abort now (the expect throws with its reason).
+  if (goes_on)
+    for (std::size_t i = 0; i < peers_.size(); ++i)
+      ahead_.push_back(condensedOf(committed[i].has_next()
+                                       ? committed[i].next()
+                                       : expect(peers_[i], wire::Envelope::kCondensed,
+                                                "the next increment's Condensed (Committed.next)")
+                                             .condensed()));
 }
 
 Eigen::VectorXd Coupler::contactForcesOf(const InterfaceSystem& system, std::size_t i) const {
@@ -323,8 +324,8 @@ double Coupler::receiveCorrections(std::vector<CondensedSystem>& blocks, std::st
   for (std::size_t i = 0; i < peers_.size(); ++i) {
     const wire::Envelope e = expect(peers_[i], wire::Envelope::kCorrection, "Correction");
     const auto& c = e.correction();
-    if (committed) {
-      if (!c.has_committed())
+    if (committed) {  // without it only when diverged: the Settle that undoes it follows
+      if (!c.has_committed() && c.diverged().empty())
         throw UserError("protocol error: the last Correction from '" + peers_[i].role +
                         "' at increment " + std::to_string(increment_) +
                         " lacks the Committed asked for by CorrectionIncrement.next");
@@ -545,7 +546,8 @@ void Coupler::writeRecord(bool completed, const std::string& end_reason) const {
   coupler.set_wall_time_s(since(start_));
   (*coupler.mutable_phases_s())["interface_solve"] = interface_solve_s_;
   // The whole equilibrium iteration as the coupler saw it (its solves, and waiting for the
-  // participants, whose own part is their phase "equilibrium").
+  // participants, whose own part is their phase "equilibrium"; since protocol version 3 it
+  // includes their condensation of the next increment, which rides on the last correction).
   (*coupler.mutable_phases_s())["equilibrium"] = equilibrium_s_;
   for (const auto& peer : peers_) {
     auto& p = *r.add_processes();

@@ -79,6 +79,10 @@ class Checker {
     const bool has_dense = dense.rows() != 0 || dense.cols() != 0;
     const bool has_sparse = sparse.rows() != 0 || sparse.cols() != 0;
     if (has_dense && has_sparse) fail(message + ".s and " + message + ".s_sparse are both sent");
+    if (!has_dense && dense.values_size() > 0) fail(message + ".s is 0 x 0 but has values");
+    if (!has_sparse &&
+        (sparse.values_size() > 0 || sparse.row_index_size() > 0 || sparse.col_index_size() > 0))
+      fail(message + ".s_sparse is 0 x 0 but has entries");
     if (has_dense) {
       shape(dense.rows(), dense.cols(), n, message + ".s");
       size(dense.values_size(), std::size_t(n) * n, message + ".s.values");
@@ -155,7 +159,13 @@ class Checker {
         if (shape_.known && envelope_.commit().contact_forces_size() != 0)
           size(envelope_.commit().contact_forces_size(), 2u * m, "commit.contact_forces");
         finite(envelope_.commit().contact_forces(), "commit.contact_forces");
-        if (envelope_.commit().has_next()) begin(envelope_.commit().next(), "commit.next");
+        if (envelope_.commit().has_next()) {
+          if (envelope_.commit().equilibrium_iteration())
+            fail(
+                "commit.next is sent with equilibrium_iteration (the next load comes with the "
+                "last CorrectionIncrement or the Settle)");
+          begin(envelope_.commit().next(), "commit.next");
+        }
         break;
       case wire::Envelope::kCorrection: {
         const auto& c = envelope_.correction();

@@ -12,6 +12,14 @@ namespace {
 double secondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
+
+std::string whatOf(const std::exception_ptr& failure) {
+  try {
+    std::rethrow_exception(failure);
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+}
 }  // namespace
 
 ParticipantClient::ParticipantClient(Channel& channel, std::string run_id, double timeout_s)
@@ -72,14 +80,19 @@ long ParticipantClient::exchange(CoupledParticipant& participant) {
     wire::Envelope e = expect(wire::Envelope::kBeginIncrement, "BeginIncrement");
     for (;;) {
       if (e.has_finish()) return increment_;
-      increment_ = static_cast<long>(e.increment());
       if (e.has_begin_increment()) {
+        increment_ = static_cast<long>(e.increment());
         wire::Envelope condensed;
         condense(increment_, e.begin_increment(), *condensed.mutable_condensed());
         channel_.send(condensed, increment_);
         e = expect(wire::Envelope::kInterfaceIncrement, "InterfaceIncrement");
+      } else {  // the InterfaceIncrement of the increment condensed with the last Committed
+        if (e.increment() != static_cast<unsigned long>(increment_ + 1))
+          throw UserError("protocol error: InterfaceIncrement for increment " +
+                          std::to_string(e.increment()) + " after the Condensed of increment " +
+                          std::to_string(increment_ + 1));
+        ++increment_;
       }
-      // else: e is the InterfaceIncrement of the increment condensed with the last Committed
       times_ = next_times_;
       next_times_ = Times{};
       e = serveIncrement(e);
@@ -145,8 +158,9 @@ wire::Envelope ParticipantClient::serveIncrement(const wire::Envelope& answer) {
   return sendCommitted(std::move(summary), commit.has_next() ? &commit.next() : nullptr);
 }
 
-void ParticipantClient::fillCommitted(Summary summary, const wire::BeginIncrement* next,
-                                      wire::Committed& out) {
+std::exception_ptr ParticipantClient::fillCommitted(Summary summary,
+                                                    const wire::BeginIncrement* next,
+                                                    wire::Committed& out) {
   if (times_.assembly >= 0) {
     summary["time.assembly_s"] = times_.assembly;
     summary["time.condensation_s"] = std::max(0.0, times_.condense - times_.assembly);
@@ -159,13 +173,25 @@ void ParticipantClient::fillCommitted(Summary summary, const wire::BeginIncremen
   summary["time.transport_s"] = channel_.secondsWaiting();
   out.Clear();
   for (const auto& [name, value] : summary) (*out.mutable_summary())[name] = value;
-  if (next) condense(increment_ + 1, *next, *out.mutable_next());
+  if (!next) return nullptr;
+  try {
+    condense(increment_ + 1, *next, *out.mutable_next());
+  } catch (const std::exception&) {
+    out.clear_next();
+    return std::current_exception();
+  }
+  return nullptr;
 }
 
 wire::Envelope ParticipantClient::sendCommitted(Summary summary, const wire::BeginIncrement* next) {
   wire::Envelope committed;
-  fillCommitted(std::move(summary), next, *committed.mutable_committed());
-  channel_.send(committed, increment_);
+  const std::exception_ptr failure =
+      fillCommitted(std::move(summary), next, *committed.mutable_committed());
+  channel_.send(committed, increment_);  // increment_ stands (its history row is written)
+  if (failure) {  // the next increment could not be condensed: exchange() sends the Abort
+    ++increment_;
+    std::rethrow_exception(failure);
+  }
   if (next) return expect(wire::Envelope::kInterfaceIncrement, "InterfaceIncrement");
   return expect(wire::Envelope::kBeginIncrement, "BeginIncrement");  // or Finish
 }
@@ -205,7 +231,16 @@ wire::Envelope ParticipantClient::iterateEquilibrium(Summary summary) {
     }
     wire::Envelope e;
     if (last && next_ahead_) {  // settled unless the coupler undoes the iteration
-      fillCommitted(settled(), &*next_ahead_, *c.mutable_committed());
+      // Condensed ahead at the corrected state, which the coupler may still undo: where that
+      // fails, the iteration counts as diverged, and the Settle that undoes it brings the next
+      // increment's load again, to be condensed from the committed trial's state.
+      if (const std::exception_ptr failure =
+              fillCommitted(settled(), &*next_ahead_, *c.mutable_committed())) {
+        c.clear_committed();
+        if (c.diverged().empty())
+          c.set_diverged("condensing increment " + std::to_string(increment_ + 1) +
+                         " at the corrected state failed: " + whatOf(failure));
+      }
       channel_.send(correction, increment_);
       e = channel_.receive(timeout_s_);
       check(e, {wire::Envelope::kInterfaceIncrement, wire::Envelope::kSettle},

@@ -13,6 +13,7 @@
 // the coupler with an output tag (a numerical stop) first writes the last committed state.
 #pragma once
 
+#include <exception>
 #include <initializer_list>
 #include <optional>
 #include <string>
@@ -48,10 +49,13 @@ class ParticipantClient {
   // Condensed went with the Committed.
   wire::Envelope serveIncrement(const wire::Envelope& interface_increment);
   // The Committed of increment_: `summary` with this increment's times, and, when `next` is
-  // set, the Condensed of increment_ + 1.
-  void fillCommitted(Summary summary, const wire::BeginIncrement* next, wire::Committed& out);
+  // set, the Condensed of increment_ + 1. Where that condensation fails, `out` has no next and
+  // the failure is returned.
+  std::exception_ptr fillCommitted(Summary summary, const wire::BeginIncrement* next,
+                                   wire::Committed& out);
   // Sends it; returns the next message: the next InterfaceIncrement when `next` is set, else
-  // BeginIncrement or Finish.
+  // BeginIncrement or Finish. A failed condensation of the next increment is rethrown after
+  // the Committed has gone (exchange() then sends the Abort).
   wire::Envelope sendCommitted(Summary summary, const wire::BeginIncrement* next);
   // Correction -> (CorrectionIncrement -> Correction)* [-> Settle] -> Committed; returns the
   // next message as serveIncrement().

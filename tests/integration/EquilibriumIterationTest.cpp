@@ -25,10 +25,13 @@ namespace {
 
 namespace fs = std::filesystem;
 
-enum class Script { Converges, Grows, Breaks };
+enum class Script { Converges, Grows, Breaks, CannotCondenseAhead };
 
 // A spring chain whose corrections are scripted: Converges (residual 0.1, then / 100 per
-// correction), Grows (0.1, then x 2) or Breaks (applyCorrection throws) from `from` on.
+// correction), Grows (0.1, then x 2), Breaks (applyCorrection throws) or CannotCondenseAhead
+// (converges, but condense() throws at a corrected state, as a die crushed by the correction
+// would: protocol version 3 condenses the next increment there before the coupler decides)
+// from `from` on.
 class ScriptedChain : public SpringChain {
  public:
   ScriptedChain(const SpringChainParameters& p, long from, Script after)
@@ -37,12 +40,17 @@ class ScriptedChain : public SpringChain {
   // The maps count per committed increment: since protocol version 3 the next increment is
   // condensed before this one's iteration is settled.
   CondensedSystem condense(const IncrementLoad& load) override {
+    if (corrected_ && after_ == Script::CannotCondenseAhead && increment_ >= from_) {
+      ++failed_condensations_[increment_];
+      throw NumericalBreakdown("scripted: no tangent at the corrected state");
+    }
     trial_increment_ = load.increment;
     return SpringChain::condense(load);
   }
   Summary commit(double r_min) override {
     increment_ = trial_increment_;
     residual_ = 0.1;
+    corrected_ = false;
     return SpringChain::commit(r_min);
   }
   CorrectionSystem condenseCorrection() override {
@@ -57,19 +65,22 @@ class ScriptedChain : public SpringChain {
     const Script s = increment_ >= from_ ? after_ : Script::Converges;
     if (s == Script::Breaks) throw NumericalBreakdown("scripted breakdown");
     residual_ *= s == Script::Grows ? 2.0 : 0.01;
+    corrected_ = true;
   }
   void revertCorrection() override {
     ++reverted_[increment_];
     residual_ = 0.1;
+    corrected_ = false;
   }
 
-  std::map<long, int> condensed_, applied_, reverted_;
+  std::map<long, int> condensed_, applied_, reverted_, failed_condensations_;
 
  private:
   long from_;
   Script after_;
   long trial_increment_ = 0, increment_ = 0;
   double residual_ = 0.1;
+  bool corrected_ = false;  // a correction applied since the commit
 };
 
 struct ScriptedRun {
@@ -150,6 +161,74 @@ TEST(EquilibriumIteration, ACorrectionThatCannotBeAppliedIsUndoneAsDiverged) {
   // One correction was tried, none more after the breakdown.
   EXPECT_EQ(r.chains[0]->applied_.at(10), 1);
   EXPECT_EQ(r.chains[0]->condensed_.at(10), 2);
+}
+
+// Protocol version 3: a participant that cannot condense the next increment at its corrected
+// state reports the iteration as diverged; the coupler undoes it and the participant condenses
+// from the committed trial's state, so the run goes on to its end (50 increments) with the same
+// back-off as for a growing residual.
+TEST(EquilibriumIteration, ANextIncrementThatCannotBeCondensedAheadUndoesTheIteration) {
+  const ScriptedRun r =
+      runScripted(10, Script::CannotCondenseAhead, "flexdie_equilibrium_condense_ahead");
+  const std::vector<long> expected = {10, 12, 15, 20, 29, 46};
+  std::vector<long> iterated;
+  for (const auto& row : r.rows) {
+    const long k = std::stol(row.at("increment"));
+    if (k < 10 || row.at("residual_norm.committed").empty()) continue;
+    iterated.push_back(k);
+    EXPECT_EQ(row.at("equilibrium.reverted"), "1") << k;
+    EXPECT_EQ(row.at("equilibrium.diverged"), "1") << k;
+  }
+  EXPECT_EQ(iterated, expected);
+  for (long k : expected) {
+    EXPECT_EQ(r.chains[0]->failed_condensations_.at(k), 1) << k;
+    for (const auto& chain : r.chains) EXPECT_EQ(chain->reverted_.count(k), 1u) << k;
+  }
+}
+
+// A participant that cannot condense the next increment after a plain Commit answers the
+// Committed without it and stops the run: increment k's history row is written, and the error
+// names the participant and increment k + 1.
+class ChainThatStopsAt : public SpringChain {
+ public:
+  ChainThatStopsAt(const SpringChainParameters& p, long at) : SpringChain(p), at_(at) {}
+  CondensedSystem condense(const IncrementLoad& load) override {
+    if (load.increment == at_) throw NumericalBreakdown("scripted breakdown in condense");
+    return SpringChain::condense(load);
+  }
+
+ private:
+  long at_;
+};
+
+TEST(EquilibriumIteration, ANextIncrementThatCannotBeCondensedStopsAfterTheHistoryRow) {
+  SceneParameters scene =
+      loadScene(std::string(FLEXDIE_SOURCE_DIR) + "/cases/spring_chains.textproto");
+  scene.numerics.equilibrium_iterations = 0;
+  std::vector<std::unique_ptr<SpringChain>> chains;
+  std::vector<std::pair<std::string, CoupledParticipant*>> participants;
+  for (const auto& c : scene.spring_chains) {
+    if (chains.empty())
+      chains.push_back(std::make_unique<ChainThatStopsAt>(c, 7));
+    else
+      chains.push_back(std::make_unique<SpringChain>(c));
+    participants.emplace_back(c.role, chains.back().get());
+  }
+  const fs::path out = fs::temp_directory_path() / "flexdie_condense_ahead_stops";
+  fs::create_directories(out);
+  try {
+    runInProcess(scene, participants, InProcessTransport::Memory, out);
+    FAIL() << "the run went on past a participant that could not condense";
+  } catch (const UserError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("at increment 7"), std::string::npos) << what;
+    EXPECT_NE(what.find("scripted breakdown in condense"), std::string::npos) << what;
+    EXPECT_NE(what.find("'" + participants[0].first + "'"), std::string::npos) << what;
+  }
+  std::ifstream in(out / "history.csv");
+  std::string line, last;
+  while (std::getline(in, line)) last = line;
+  EXPECT_EQ(last.substr(0, last.find(',')), "6") << "increment 6's row is in history.csv";
 }
 
 }  // namespace

@@ -215,6 +215,12 @@ TYPED_TEST(ChannelTest, CondensedInsideCommittedIsCheckedNamingItsPath) {
   toWire(Eigen::MatrixXd::Identity(2, 2), *outside.mutable_condensed()->mutable_s(), sparse);
   sparse.set_row_index(1, 2);
   rejects(outside, "condensed.s_sparse entry 1 lies outside the matrix");
+  wire::Envelope hollow = condensed(2, 3);
+  toWire(Eigen::MatrixXd::Identity(2, 2), *hollow.mutable_condensed()->mutable_s(),
+         *hollow.mutable_condensed()->mutable_s_sparse());
+  hollow.mutable_condensed()->mutable_s_sparse()->set_rows(0);
+  hollow.mutable_condensed()->mutable_s_sparse()->set_cols(0);
+  rejects(hollow, "condensed.s_sparse is 0 x 0 but has entries");
 
   wire::Envelope correction;
   auto& c = *correction.mutable_correction();
@@ -256,6 +262,17 @@ TYPED_TEST(ChannelTest, NextLoadOnlyWithTheLastCorrection) {
   commit.mutable_commit()->mutable_next()->set_stroke_increment(std::nan(""));
   link.coupler->send(commit, 9);
   EXPECT_THROW(link.participant->receive(5.0), UserError);
+  commit.mutable_commit()->mutable_next()->set_stroke_increment(1.0);
+  commit.mutable_commit()->set_equilibrium_iteration(true);  // the load comes later then
+  link.coupler->send(commit, 9);
+  try {
+    link.participant->receive(5.0);
+    FAIL() << "accepted commit.next with equilibrium_iteration";
+  } catch (const UserError& error) {
+    EXPECT_NE(std::string(error.what()).find("commit.next is sent with equilibrium_iteration"),
+              std::string::npos)
+        << error.what();
+  }
 }
 
 TYPED_TEST(ChannelTest, NonFiniteNumbersAreRejectedNamingTheEntry) {
