@@ -135,22 +135,27 @@ TEST(EquilibriumIteration, AFallingResidualIsKept) {
   for (const auto& chain : r.chains) EXPECT_TRUE(chain->reverted_.empty());
 }
 
-TEST(EquilibriumIteration, ARisingResidualIsUndoneAndBackedOff) {
-  const ScriptedRun r = runScripted(10, Script::Grows, "flexdie_equilibrium_undone");
-  // Increment 10 fails (1 in a row: skip 1), 12 fails (2: skip 2), 15 (skip 4), 20 (skip 8),
-  // 29 (skip 16), 46 (skip 32): no other increment from 10 on iterates.
-  const std::vector<long> expected = {10, 12, 15, 20, 29, 46};
+// Increment 10 fails (1 in a row: skip 1), 12 fails (2: skip 2), 15 (skip 4), 20 (skip 8),
+// 29 (skip 16), 46 (skip 32): no other increment from 10 on iterates. Each iterated one from 10
+// on is undone (diverged as given), and every participant returns to its committed state.
+const std::vector<long> kUndoneFrom10 = {10, 12, 15, 20, 29, 46};
+
+void expectUndoneAndBackedOff(const ScriptedRun& r, const char* diverged) {
   std::vector<long> iterated;
   for (const auto& row : r.rows) {
     const long k = std::stol(row.at("increment"));
     if (k < 10 || row.at("residual_norm.committed").empty()) continue;
     iterated.push_back(k);
     EXPECT_EQ(row.at("equilibrium.reverted"), "1") << k;
-    EXPECT_EQ(row.at("equilibrium.diverged"), "0") << k;
+    EXPECT_EQ(row.at("equilibrium.diverged"), diverged) << k;
   }
-  EXPECT_EQ(iterated, expected);
-  for (const auto& chain : r.chains)  // every participant returns to its committed state
-    for (long k : expected) EXPECT_EQ(chain->reverted_.count(k), 1u) << k;
+  EXPECT_EQ(iterated, kUndoneFrom10);
+  for (const auto& chain : r.chains)
+    for (long k : kUndoneFrom10) EXPECT_EQ(chain->reverted_.count(k), 1u) << k;
+}
+
+TEST(EquilibriumIteration, ARisingResidualIsUndoneAndBackedOff) {
+  expectUndoneAndBackedOff(runScripted(10, Script::Grows, "flexdie_equilibrium_undone"), "0");
 }
 
 TEST(EquilibriumIteration, ACorrectionThatCannotBeAppliedIsUndoneAsDiverged) {
@@ -170,20 +175,8 @@ TEST(EquilibriumIteration, ACorrectionThatCannotBeAppliedIsUndoneAsDiverged) {
 TEST(EquilibriumIteration, ANextIncrementThatCannotBeCondensedAheadUndoesTheIteration) {
   const ScriptedRun r =
       runScripted(10, Script::CannotCondenseAhead, "flexdie_equilibrium_condense_ahead");
-  const std::vector<long> expected = {10, 12, 15, 20, 29, 46};
-  std::vector<long> iterated;
-  for (const auto& row : r.rows) {
-    const long k = std::stol(row.at("increment"));
-    if (k < 10 || row.at("residual_norm.committed").empty()) continue;
-    iterated.push_back(k);
-    EXPECT_EQ(row.at("equilibrium.reverted"), "1") << k;
-    EXPECT_EQ(row.at("equilibrium.diverged"), "1") << k;
-  }
-  EXPECT_EQ(iterated, expected);
-  for (long k : expected) {
-    EXPECT_EQ(r.chains[0]->failed_condensations_.at(k), 1) << k;
-    for (const auto& chain : r.chains) EXPECT_EQ(chain->reverted_.count(k), 1u) << k;
-  }
+  expectUndoneAndBackedOff(r, "1");
+  for (long k : kUndoneFrom10) EXPECT_EQ(r.chains[0]->failed_condensations_.at(k), 1) << k;
 }
 
 // A participant that cannot condense the next increment after a plain Commit answers the
