@@ -1,6 +1,7 @@
 #include "coupler/InProcessRun.hpp"
 
 #include <exception>
+#include <filesystem>
 #include <mutex>
 #include <thread>
 
@@ -16,9 +17,15 @@ long runInProcess(const SceneParameters& scene,
                   const std::vector<std::pair<std::string, CoupledParticipant*>>& participants,
                   InProcessTransport transport, const std::string& output_folder) {
   static int run_counter = 0;
-  const std::string endpoint = "inproc://flexdie-" + scene.name + "-" + std::to_string(++run_counter);
+  const std::string endpoint =
+      transport == InProcessTransport::ZmqIpc
+          ? "ipc://" + output_folder + "/coupler.ipc"
+          : "inproc://flexdie-" + scene.name + "-" + std::to_string(++run_counter);
   std::unique_ptr<ZmqRouterHub> hub;
-  if (transport == InProcessTransport::ZmqInproc) hub = std::make_unique<ZmqRouterHub>(endpoint);
+  if (transport != InProcessTransport::Memory) {
+    std::filesystem::create_directories(output_folder);
+    hub = std::make_unique<ZmqRouterHub>(endpoint);
+  }
 
   std::vector<std::unique_ptr<Channel>> coupler_ends, participant_ends;
   for (const auto& [role, participant] : participants) {

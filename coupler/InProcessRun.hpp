@@ -1,6 +1,8 @@
 // One process, the same classes: the coupler in the calling thread, each participant in a thread
-// of its own, joined by in-memory channels or by ZeroMQ inproc:// sockets. Used by the tests (the
-// exactness check against three processes and the monolithic reference) and for debugging.
+// of its own, joined by in-memory channels, by ZeroMQ inproc:// sockets or by ZeroMQ ipc://
+// sockets (the three-process run's transport without the process boundary). Used by the tests
+// (the exactness check against three processes and the monolithic reference), the overhead
+// benchmark and for debugging.
 #pragma once
 
 #include <string>
@@ -12,7 +14,7 @@
 
 namespace flexdie {
 
-enum class InProcessTransport { Memory, ZmqInproc };
+enum class InProcessTransport { Memory, ZmqInproc, ZmqIpc };
 
 // Runs the scene to its end; returns the number of increments. Rethrows the first failure.
 long runInProcess(const SceneParameters& scene,

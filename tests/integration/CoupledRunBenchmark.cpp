@@ -1,10 +1,10 @@
 // Benchmark (not a test): the cost of the three processes and ZeroMQ against the same coupled run
 // in one process. Both run the scene given by FLEXDIE_BENCH_SCENE (default: coarse scene A,
 // tests/integration/scenes/coarse_scene_a.textproto) to its end: in-process with in-memory
-// channels, in-process with ZeroMQ inproc://, and flexdie-coupler --launch (three processes over
-// ipc://). Each iteration is a whole run (3, or FLEXDIE_BENCH_ITERATIONS: 1 lets a script alternate
-// single runs, the fairest comparison on a machine whose speed drifts); `./flexdie bench` reads the
-// JSON output.
+// channels, in-process with ZeroMQ inproc:// and with ZeroMQ ipc://, and flexdie-coupler
+// --launch (three processes over ipc://). Each iteration is a whole run: 3, or
+// FLEXDIE_BENCH_ITERATIONS (1 lets a script alternate single runs, the fairest comparison on a
+// machine whose speed drifts). `./flexdie bench` reads the JSON output.
 #include <benchmark/benchmark.h>
 #include <unistd.h>
 
@@ -50,6 +50,9 @@ void BM_InProcessMemory(benchmark::State& state) { inProcess(state, flexdie::InP
 void BM_InProcessZmqInproc(benchmark::State& state) {
   inProcess(state, flexdie::InProcessTransport::ZmqInproc);
 }
+// ZeroMQ over ipc:// between threads: the three-process run's message path (I/O threads, the
+// kernel's socket) without the process boundary.
+void BM_InProcessZmqIpc(benchmark::State& state) { inProcess(state, flexdie::InProcessTransport::ZmqIpc); }
 
 void BM_ThreeProcesses(benchmark::State& state) {
   const std::string command = std::string(FLEXDIE_BINARY_DIR) + "/bin/flexdie-coupler --scene " +
@@ -68,5 +71,6 @@ int iterations() {
 
 BENCHMARK(BM_InProcessMemory)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(iterations());
 BENCHMARK(BM_InProcessZmqInproc)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(iterations());
+BENCHMARK(BM_InProcessZmqIpc)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(iterations());
 BENCHMARK(BM_ThreeProcesses)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(iterations());
 BENCHMARK_MAIN();

@@ -102,6 +102,10 @@ TEST(Exactness, InProcessZmqInprocEqualsMonolithic) {
   expectInProcessMatches(InProcessTransport::ZmqInproc, "flexdie_exact_inproc");
 }
 
+TEST(Exactness, InProcessZmqIpcEqualsMonolithic) {
+  expectInProcessMatches(InProcessTransport::ZmqIpc, "flexdie_exact_ipc");
+}
+
 TEST(Exactness, ThreeProcessesWithAPythonParticipantEqualMonolithic) {
   const auto& ref = reference();
   const fs::path out = fs::temp_directory_path() / "flexdie_exact_processes";
