@@ -16,11 +16,13 @@ namespace flexdie {
 long runInProcess(const SceneParameters& scene,
                   const std::vector<std::pair<std::string, CoupledParticipant*>>& participants,
                   InProcessTransport transport, const std::string& output_folder) {
+  // A new endpoint per run: a closed socket's ipc:// file is removed asynchronously, which could
+  // remove the next run's file of the same name.
   static int run_counter = 0;
-  const std::string endpoint =
-      transport == InProcessTransport::ZmqIpc
-          ? "ipc://" + output_folder + "/coupler.ipc"
-          : "inproc://flexdie-" + scene.name + "-" + std::to_string(++run_counter);
+  const std::string run = std::to_string(++run_counter);
+  const std::string endpoint = transport == InProcessTransport::ZmqIpc
+                                   ? "ipc://" + output_folder + "/coupler-" + run + ".ipc"
+                                   : "inproc://flexdie-" + scene.name + "-" + run;
   std::unique_ptr<ZmqRouterHub> hub;
   if (transport != InProcessTransport::Memory) {
     std::filesystem::create_directories(output_folder);

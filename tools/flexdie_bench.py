@@ -378,7 +378,7 @@ def overhead(args):
     # The machine's speed drifts by +-20 % within minutes: the runs alternate, round after round,
     # and each round's three-process time is compared with its own in-process time.
     rounds = int(os.environ.get("FLEXDIE_BENCH_ROUNDS", "5"))
-    runs = ["InProcessMemory", "InProcessZmqInproc", "ThreeProcesses"]
+    runs = ["InProcessMemory", "InProcessZmqInproc", "InProcessZmqIpc", "ThreeProcesses"]
     times = {r: [] for r in runs}
     log("three processes against in-process (bench_coupled_run, %d alternated rounds)" % rounds)
     for _ in range(rounds):
@@ -524,7 +524,7 @@ def write_docs(args, rows, hard, coupling, over):
         lines += ["", "Per increment against h: `bench/coupling_A.png`, `bench/coupling_B.png`; every column "
                   "per increment in the runs' history.csv (`bench/runs/*_coupling/`).", ""]
     if over:
-        lines += ["Three processes against one (`build/bin/bench_coupled_run`, scene A to h = %g, 3 runs "
+        lines += ["Three processes against one (`build/bin/bench_coupled_run`, scene A to h = %g, 3 runs (InProcessZmqIpc: 1) "
                   "each, %s alternated rounds; median, range, and the median of each round's ratio to its "
                   "own in-process run): " % (COMPARE_H, over[0].get("rounds", "1")) + "; ".join(
                       "%s %s ms (%s-%s)%s" % (o["run"], o["wall_ms"], o.get("wall_ms_min", o["wall_ms"]),

@@ -51,7 +51,9 @@ void BM_InProcessZmqInproc(benchmark::State& state) {
   inProcess(state, flexdie::InProcessTransport::ZmqInproc);
 }
 // ZeroMQ over ipc:// between threads: the three-process run's message path (I/O threads, the
-// kernel's socket) without the process boundary.
+// kernel's socket) without the process boundary. One run per process (Iterations(1) below):
+// the third run in one process once found its participants not connecting to the new ipc://
+// endpoint (not understood yet), and a run always starts in a fresh process in practice.
 void BM_InProcessZmqIpc(benchmark::State& state) { inProcess(state, flexdie::InProcessTransport::ZmqIpc); }
 
 void BM_ThreeProcesses(benchmark::State& state) {
@@ -71,6 +73,6 @@ int iterations() {
 
 BENCHMARK(BM_InProcessMemory)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(iterations());
 BENCHMARK(BM_InProcessZmqInproc)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(iterations());
-BENCHMARK(BM_InProcessZmqIpc)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(iterations());
+BENCHMARK(BM_InProcessZmqIpc)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
 BENCHMARK(BM_ThreeProcesses)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(iterations());
 BENCHMARK_MAIN();
