@@ -90,6 +90,21 @@ wire::Envelope condensed(int n, int m) {
   return e;
 }
 
+// Sends `e` at `increment` from one end and expects the other end to reject it with a UserError
+// that names `expected` and the increment.
+void expectRejected(Channel& from, Channel& to, const wire::Envelope& e, unsigned long increment,
+                    const std::string& expected) {
+  from.send(e, increment);
+  try {
+    to.receive(5.0);
+    ADD_FAILURE() << "accepted, expected the error: " << expected;
+  } catch (const UserError& error) {
+    const std::string what = error.what();
+    EXPECT_NE(what.find(expected), std::string::npos) << what;
+    EXPECT_NE(what.find("increment " + std::to_string(increment)), std::string::npos) << what;
+  }
+}
+
 template <class T>
 class ChannelTest : public ::testing::Test {};
 
@@ -129,15 +144,8 @@ TYPED_TEST(ChannelTest, WrongProtocolVersionIsRejectedNamingFieldAndSender) {
 
 TYPED_TEST(ChannelTest, WrongSizesAreRejectedNamingTheField) {
   Link link = TypeParam::connect();
-  link.participant->send(condensed(3, 3), 4);  // the peer declared n = 2
-  try {
-    link.coupler->receive(5.0);
-    FAIL() << "accepted a 3 x 3 S from a peer with n = 2";
-  } catch (const UserError& error) {
-    const std::string what = error.what();
-    EXPECT_NE(what.find("condensed.s is 3 x 3, expected 2 x 2"), std::string::npos) << what;
-    EXPECT_NE(what.find("increment 4"), std::string::npos) << what;
-  }
+  expectRejected(*link.participant, *link.coupler, condensed(3, 3), 4,  // the peer declared n = 2
+                 "condensed.s is 3 x 3, expected 2 x 2");
 }
 
 // The equilibrium iteration's Correction: g of the declared n, and S either absent or n x n.
@@ -151,15 +159,7 @@ TYPED_TEST(ChannelTest, CorrectionSizesAreChecked) {
   link.participant->send(e, 7);
   EXPECT_TRUE(link.coupler->receive(5.0).has_correction());  // no S: the increment's holds
   toWire(Eigen::MatrixXd::Identity(3, 3), *c.mutable_s());
-  link.participant->send(e, 7);
-  try {
-    link.coupler->receive(5.0);
-    FAIL() << "accepted a 3 x 3 correction.s from a peer with n = 2";
-  } catch (const UserError& error) {
-    const std::string what = error.what();
-    EXPECT_NE(what.find("correction.s is 3 x 3, expected 2 x 2"), std::string::npos) << what;
-    EXPECT_NE(what.find("increment 7"), std::string::npos) << what;
-  }
+  expectRejected(*link.participant, *link.coupler, e, 7, "correction.s is 3 x 3, expected 2 x 2");
 }
 
 // A banded S (the sheet's: every DOF an interface DOF) goes as triplets, a full one row-major;
@@ -186,16 +186,9 @@ TYPED_TEST(ChannelTest, BandedSTravelsAsTripletsAndExactly) {
 // The checks a Condensed gets, it gets also inside a Committed (the next increment's, protocol
 // version 3), with the field named by its path; and S sent twice or outside is rejected.
 TYPED_TEST(ChannelTest, CondensedInsideCommittedIsCheckedNamingItsPath) {
-  auto rejects = [](const wire::Envelope& e, const std::string& expected) {
-    Link link = TypeParam::connect();
-    link.participant->send(e, 5);
-    try {
-      link.coupler->receive(5.0);
-      ADD_FAILURE() << "accepted, expected: " << expected;
-    } catch (const UserError& error) {
-      EXPECT_NE(std::string(error.what()).find(expected), std::string::npos) << error.what();
-      EXPECT_NE(std::string(error.what()).find("increment 5"), std::string::npos) << error.what();
-    }
+  Link link = TypeParam::connect();
+  auto rejects = [&](const wire::Envelope& e, const std::string& expected) {
+    expectRejected(*link.participant, *link.coupler, e, 5, expected);
   };
   wire::Envelope committed;
   (*committed.mutable_committed()->mutable_summary())["h"] = 1.0;
@@ -240,53 +233,27 @@ TYPED_TEST(ChannelTest, NextLoadOnlyWithTheLastCorrection) {
   i.add_dx(0.0);
   i.add_dx(0.0);
   i.mutable_next()->set_stroke_increment(1.0);
-  link.coupler->send(e, 9);
-  EXPECT_THROW(
-      {
-        try {
-          link.participant->receive(5.0);
-        } catch (const UserError& error) {
-          EXPECT_NE(
-              std::string(error.what()).find("correction_increment.next is sent without last"),
-              std::string::npos)
-              << error.what();
-          throw;
-        }
-      },
-      UserError);
+  expectRejected(*link.coupler, *link.participant, e, 9,
+                 "correction_increment.next is sent without last");
   i.set_last(true);
   link.coupler->send(e, 9);
   EXPECT_TRUE(link.participant->receive(5.0).correction_increment().has_next());
   wire::Envelope commit;
   commit.mutable_commit()->set_r_min(0.5);
   commit.mutable_commit()->mutable_next()->set_stroke_increment(std::nan(""));
-  link.coupler->send(commit, 9);
-  EXPECT_THROW(link.participant->receive(5.0), UserError);
+  expectRejected(*link.coupler, *link.participant, commit, 9,
+                 "commit.next has a non-finite trial increment");
   commit.mutable_commit()->mutable_next()->set_stroke_increment(1.0);
   commit.mutable_commit()->set_equilibrium_iteration(true);  // the load comes later then
-  link.coupler->send(commit, 9);
-  try {
-    link.participant->receive(5.0);
-    FAIL() << "accepted commit.next with equilibrium_iteration";
-  } catch (const UserError& error) {
-    EXPECT_NE(std::string(error.what()).find("commit.next is sent with equilibrium_iteration"),
-              std::string::npos)
-        << error.what();
-  }
+  expectRejected(*link.coupler, *link.participant, commit, 9,
+                 "commit.next is sent with equilibrium_iteration");
 }
 
 TYPED_TEST(ChannelTest, NonFiniteNumbersAreRejectedNamingTheEntry) {
   Link link = TypeParam::connect();
   wire::Envelope e = condensed(2, 3);
   e.mutable_condensed()->set_g(1, std::nan(""));
-  link.participant->send(e, 1);
-  try {
-    link.coupler->receive(5.0);
-    FAIL() << "accepted NaN";
-  } catch (const UserError& error) {
-    EXPECT_NE(std::string(error.what()).find("condensed.g[1] is not finite"), std::string::npos)
-        << error.what();
-  }
+  expectRejected(*link.participant, *link.coupler, e, 1, "condensed.g[1] is not finite");
 }
 
 TYPED_TEST(ChannelTest, GarbageBytesAreRejected) {
