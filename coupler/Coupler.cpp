@@ -146,8 +146,7 @@ CondensedSystem condensedOf(const wire::Condensed& c) {
 
 void Coupler::step(RMinimumControl& control, bool& ends) {
   const auto increment_start = std::chrono::steady_clock::now();
-  std::vector<std::string> roles;
-  for (const auto& peer : peers_) roles.push_back(peer.role);
+  const std::vector<std::string> roles = peerRoles();
   // This increment's Condensed came with the last Committed (protocol version 3), or is asked
   // for now.
   std::vector<CondensedSystem> blocks = std::move(ahead_);
@@ -303,6 +302,12 @@ void Coupler::step(RMinimumControl& control, bool& ends) {
                                              .condensed()));
 }
 
+std::vector<std::string> Coupler::peerRoles() const {
+  std::vector<std::string> roles;
+  for (const auto& peer : peers_) roles.push_back(peer.role);
+  return roles;
+}
+
 Eigen::VectorXd Coupler::contactForcesOf(const InterfaceSystem& system, std::size_t i) const {
   if (!contact_) return {};
   const Eigen::VectorXd f = contact_->pointForces(system.pointCount());
@@ -388,8 +393,7 @@ Coupler::EquilibriumIteration Coupler::iterateEquilibrium(const InterfaceSystem&
   const auto start = std::chrono::steady_clock::now();
   EquilibriumIteration out;
   std::vector<CondensedSystem> blocks = system.blocks();
-  std::vector<std::string> roles;
-  for (const auto& peer : peers_) roles.push_back(peer.role);
+  const std::vector<std::string> roles = peerRoles();
   out.residual_before = receiveCorrections(blocks, out.diverged, nullptr);
   double residual = out.residual_before;
   // Undone as a whole, not per correction: a single correction may raise the residual where
@@ -518,9 +522,7 @@ void Coupler::abortAll(const std::string& reason, const std::string& output_tag)
   for (auto& [role, peer] : admitted_) tell(peer);  // admitted while others were still missing
   if (output_tag.empty() || peers_.empty()) return;
   try {
-    std::vector<std::string> roles;
-    for (const auto& peer : peers_) roles.push_back(peer.role);
-    paraview_->add(paraviewTime(), roles, output_tag);
+    paraview_->add(paraviewTime(), peerRoles(), output_tag);
   } catch (...) {
   }
 }

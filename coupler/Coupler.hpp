@@ -95,6 +95,7 @@ class Coupler {
   void sendCorrection(const InterfaceSystem& correction, bool last,
                       const wire::BeginIncrement* next);
   wire::BeginIncrement trialLoad() const;  // the trial load of every increment
+  std::vector<std::string> peerRoles() const;  // in peers_ order
   // The contact's total forces on a participant's points (empty without contact).
   Eigen::VectorXd contactForcesOf(const InterfaceSystem& system, std::size_t participant) const;
   void progress(const StepDecision& decision, bool final);

@@ -145,7 +145,7 @@ CondensedSystem DieModel::condense(const IncrementLoad& load) {
     plan_.indefinite = indefinite_tangent_;
     plan_.reuse = tangent_age_ < parameters_.tangent_reuse && S_.rows() == Gm_.rows() &&
                   solver_.symmetry() == Symmetry::SymmetricPositiveDefinite;
-    plan_.shift = interfaceShift();
+    plan_.shift = plan_.reuse ? Eigen::VectorXd() : interfaceShift();  // for a new tangent
   }
   tangent_age_ = plan_.tangent_age;
   indefinite_tangent_ = plan_.indefinite;

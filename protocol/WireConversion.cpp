@@ -44,31 +44,15 @@ Eigen::SparseMatrix<double> fromWire(const wire::SparseMatrix& in) {
 void toWire(const Eigen::MatrixXd& S, wire::DenseMatrix& dense, wire::SparseMatrix& sparse) {
   dense.Clear();
   sparse.Clear();
-  const Eigen::Index nonzeros = (S.array() != 0.0).count();
-  if (2 * nonzeros > S.size()) {
+  if (2 * (S.array() != 0.0).count() > S.size())
     toWire(S, dense);
-    return;
-  }
-  sparse.set_rows(static_cast<unsigned>(S.rows()));
-  sparse.set_cols(static_cast<unsigned>(S.cols()));
-  sparse.mutable_row_index()->Reserve(static_cast<int>(nonzeros));
-  sparse.mutable_col_index()->Reserve(static_cast<int>(nonzeros));
-  sparse.mutable_values()->Reserve(static_cast<int>(nonzeros));
-  for (Eigen::Index i = 0; i < S.rows(); ++i)
-    for (Eigen::Index j = 0; j < S.cols(); ++j)
-      if (S(i, j) != 0.0) {
-        sparse.add_row_index(static_cast<unsigned>(i));
-        sparse.add_col_index(static_cast<unsigned>(j));
-        sparse.add_values(S(i, j));
-      }
+  else
+    toWire(Eigen::SparseMatrix<double>(S.sparseView()), sparse);  // drops exact zeros only
 }
 
 Eigen::MatrixXd fromWire(const wire::DenseMatrix& dense, const wire::SparseMatrix& sparse) {
   if (sparse.rows() == 0 && sparse.cols() == 0) return fromWire(dense);
-  Eigen::MatrixXd S = Eigen::MatrixXd::Zero(sparse.rows(), sparse.cols());
-  for (int k = 0; k < sparse.values_size(); ++k)
-    S(sparse.row_index(k), sparse.col_index(k)) += sparse.values(k);
-  return S;
+  return Eigen::MatrixXd(fromWire(sparse));
 }
 
 void toWire(const InterfaceGeometry& geometry, wire::InterfaceGeometry& out) {
