@@ -38,6 +38,7 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 add_subdirectory(proto)
 add_subdirectory(base)
 add_subdirectory(protocol)
+add_subdirectory(python)  # the Python participant client, next to the generated bindings
 add_subdirectory(coupler)
 add_subdirectory(sheet_fem)
 add_subdirectory(die_efgm)

@@ -27,6 +27,13 @@ endforeach()
 # The full scene A to h = 30 takes about 1 min here; its guard against a hang is longer.
 set_tests_properties(integration.full_scene_a PROPERTIES TIMEOUT 600)
 
+# The minimal Python participant (examples/python) coupled with the C++ chain, against the
+# closed form of series springs.
+add_test(NAME integration.python_example
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_python_example.py -v)
+set_tests_properties(integration.python_example PROPERTIES TIMEOUT 300
+  ENVIRONMENT "FLEXDIE_BIN=${PROJECT_BINARY_DIR}/bin;FLEXDIE_SOURCE=${PROJECT_SOURCE_DIR};PYTHONPATH=${PROJECT_BINARY_DIR}/python")
+
 # Benchmark (not in CTest): in-process against three processes on a coupled scene.
 if(TARGET benchmark::benchmark)
   add_executable(bench_coupled_run CoupledRunBenchmark.cpp)

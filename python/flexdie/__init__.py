@@ -1,0 +1,8 @@
+"""flexdie: Python side of the flexdie co-simulation.
+
+`flexdie.participant` is the participant client of the wire protocol (docs/protocol.md, "A
+participant in Python"). It needs the generated bindings `coupling_pb2` and `scene_pb2`, which
+the build writes next to this package in `<build>/python` (set PYTHONPATH=<build>/python).
+"""
+
+PROTOCOL_VERSION = 3  # the wire protocol spoken; equal to kProtocolVersion of protocol/Version.hpp
