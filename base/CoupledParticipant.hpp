@@ -57,6 +57,10 @@ struct IncrementLoad {
   double pressure_increment = 0; // trial fluid pressure increment [MPa] (pressure-driven scenes)
   double control_increment = 0;  // trial increment of a participant's own control variable
                                  // (e.g. pole rise for a volume/rise-controlled bulge) [mm]
+  // The residual-force correction adds R / residual_step_fraction (R: the participant's own
+  // out-of-balance force at the committed state) to the trial right-hand side; set by the
+  // coupler, in [0.02, 1] (base/ResidualForceCorrection.hpp).
+  double residual_step_fraction = 1;
 };
 
 struct CondensedSystem {

@@ -3,6 +3,7 @@
 add_library(flexdie_coupler
   Coupler.cpp
   HistoryWriter.cpp
+  InterfaceForceCorrection.cpp
   InProcessRun.cpp
   InterfaceSystem.cpp
   NodeToSegmentContact.cpp

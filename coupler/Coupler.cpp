@@ -9,7 +9,9 @@
 #include <algorithm>
 
 #include "base/Error.hpp"
+#include "base/ResidualForceCorrection.hpp"
 #include "coupler/HistoryWriter.hpp"
+#include "coupler/InterfaceForceCorrection.hpp"
 #include "coupler/InterfaceSystem.hpp"
 #include "coupler/LinearTie.hpp"
 #include "coupler/NodeToSegmentContact.hpp"
@@ -130,6 +132,7 @@ wire::BeginIncrement Coupler::trialLoad() const {
     case LoadControl::Pressure: b.set_pressure_increment(trial); break;
     case LoadControl::PoleRise: b.set_control_increment(trial); break;
   }
+  b.set_residual_step_fraction(correctionStepEstimate(last_r_min_));
   return b;
 }
 
@@ -160,6 +163,10 @@ void Coupler::step(RMinimumControl& control, bool& ends) {
           condensedOf(expect(peer, wire::Envelope::kCondensed, "Condensed").condensed()));
   }
   const auto solve_start = std::chrono::steady_clock::now();
+  if (contact_ && !interface_forces_)
+    interface_forces_ = std::make_unique<InterfaceForceCorrection>(peers_.size());
+  const std::vector<Eigen::VectorXd> own_g =
+      addInterfaceMismatch(blocks, correctionStepEstimate(last_r_min_), true);
   const InterfaceSystem system(roles, std::move(blocks));
   const ContactContribution ties = linearTies(system, scene_.ties);
   if (contact_) contact_->prepare(system);
@@ -219,6 +226,7 @@ void Coupler::step(RMinimumControl& control, bool& ends) {
   // The run goes on: the message that ends this increment carries the next one's load, and the
   // participants answer with its Condensed.
   const bool goes_on = !ends && increment_ < scene_.end.max_increments && !stop_signal_;
+  last_r_min_ = decision.r_min;
   const wire::BeginIncrement next = trialLoad();
   wire::Envelope commit;
   commit.mutable_commit()->set_r_min(decision.r_min);
@@ -229,6 +237,8 @@ void Coupler::step(RMinimumControl& control, bool& ends) {
     if (goes_on) *commit.mutable_commit()->mutable_next() = next;
   }
   if (contact_) contact_->commit(decision.r_min);
+  addGivenForces(system, solution, own_g, decision.r_min);
+  takeContactForces(system);
   for (std::size_t i = 0; i < peers_.size(); ++i) {
     assign(contactForcesOf(system, i), *commit.mutable_commit()->mutable_contact_forces());
     peers_[i].channel->send(commit, increment_);
@@ -286,6 +296,7 @@ void Coupler::step(RMinimumControl& control, bool& ends) {
   seconds_waited_ = totals.seconds_waiting;
   if (contact_)
     for (const auto& [name, value] : contact_->summary()) merged_[name] = value;
+  for (const auto& [role, value] : interface_mismatch_) merged_["interface_mismatch." + role] = value;
   for (const auto& tag : decision.output_tags) paraview_->add(paraviewTime(), roles, tag);
   ++controlling_counts_[decision.controlling_kind];
   history_->write(increment_, merged_, decision.r_min, decision.controlling);
@@ -312,6 +323,34 @@ Eigen::VectorXd Coupler::contactForcesOf(const InterfaceSystem& system, std::siz
   if (!contact_) return {};
   const Eigen::VectorXd f = contact_->pointForces(system.pointCount());
   return f.segment(2 * system.pointOffset(i), 2 * system.blocks()[i].geometry.points.cols());
+}
+
+std::vector<Eigen::VectorXd> Coupler::addInterfaceMismatch(std::vector<CondensedSystem>& blocks,
+                                                           double r_est, bool record) {
+  std::vector<Eigen::VectorXd> own_g;
+  if (!interface_forces_) return own_g;
+  for (std::size_t i = 0; i < blocks.size(); ++i) {
+    own_g.push_back(blocks[i].g);
+    const Eigen::SparseMatrix<double>& G = blocks[i].geometry.G;
+    blocks[i].g += interface_forces_->mismatch(i, G) / r_est;
+    if (record) interface_mismatch_[peers_[i].role] = interface_forces_->relativeMismatch(i, G);
+  }
+  return own_g;
+}
+
+void Coupler::addGivenForces(const InterfaceSystem& system, const InterfaceSolution& solution,
+                             const std::vector<Eigen::VectorXd>& own_g, double r) {
+  if (!interface_forces_) return;
+  for (std::size_t i = 0; i < own_g.size(); ++i) {
+    const CondensedSystem& b = system.blocks()[i];
+    interface_forces_->addGiven(i, r * (b.S * solution.dx[i] - own_g[i]));
+  }
+}
+
+void Coupler::takeContactForces(const InterfaceSystem& system) {
+  if (!interface_forces_) return;
+  for (std::size_t i = 0; i < peers_.size(); ++i)
+    interface_forces_->setContactForces(i, contactForcesOf(system, i));
 }
 
 namespace {
@@ -352,7 +391,8 @@ double Coupler::receiveCorrections(std::vector<CondensedSystem>& blocks, std::st
 
 // The correction's interface solve: the ties, the contact with the active points re-projected
 // and their whole gap, committed in full into the contact; sent to every participant.
-void Coupler::sendCorrection(const InterfaceSystem& correction, bool last,
+void Coupler::sendCorrection(const InterfaceSystem& correction,
+                             const std::vector<Eigen::VectorXd>& own_g, bool last,
                              const wire::BeginIncrement* next) {
   ContactContribution c = linearTies(correction, scene_.ties);
   if (contact_) {
@@ -365,6 +405,8 @@ void Coupler::sendCorrection(const InterfaceSystem& correction, bool last,
   const InterfaceSolution solution =
       correction.solve(c, "equilibrium iteration, increment " + std::to_string(increment_));
   if (contact_) contact_->commitCorrection(solution.point_displacements);
+  addGivenForces(correction, solution, own_g, 1.0);
+  takeContactForces(correction);
   for (std::size_t i = 0; i < peers_.size(); ++i) {
     wire::Envelope answer;
     auto& a = *answer.mutable_correction_increment();
@@ -400,13 +442,16 @@ Coupler::EquilibriumIteration Coupler::iterateEquilibrium(const InterfaceSystem&
   // points change state, the next, with their new tangent, then removes it.
   std::vector<ContactPoint> contact_before;
   if (contact_) contact_before = contact_->state();
+  InterfaceForceCorrection::State forces_before;
+  if (interface_forces_) forces_before = interface_forces_->state();
   for (int k = 0; k < scene_.numerics.equilibrium_iterations && residual > kEquilibriumTolerance &&
                   out.diverged.empty();
        ++k) {
     // The last correction carries the next increment's load: its answers then carry the
     // Committed and the next Condensed, and no Settle is needed unless the iteration is undone.
     const bool last = k + 1 == scene_.numerics.equilibrium_iterations;
-    sendCorrection(InterfaceSystem(roles, blocks), last, next);
+    const std::vector<Eigen::VectorXd> own_g = addInterfaceMismatch(blocks, 1.0, false);
+    sendCorrection(InterfaceSystem(roles, blocks), own_g, last, next);
     residual = receiveCorrections(blocks, out.diverged, last && next ? &committed : nullptr);
     ++out.accepted;
   }
@@ -414,6 +459,7 @@ Coupler::EquilibriumIteration Coupler::iterateEquilibrium(const InterfaceSystem&
     out.reverted = true;
     out.accepted = 0;
     if (contact_) contact_->restore(contact_before);
+    if (interface_forces_) interface_forces_->restore(forces_before);
   }
   if (out.reverted || committed.empty()) {
     committed.clear();  // the answers' Committed described the undone state

@@ -23,7 +23,9 @@
 namespace flexdie {
 
 class HistoryWriter;
+class InterfaceForceCorrection;
 class InterfaceSystem;
+struct InterfaceSolution;
 class NodeToSegmentContact;
 class ParaViewCollection;
 
@@ -92,9 +94,22 @@ class Coupler {
                             std::vector<wire::Committed>* committed);
   // `last`: no correction follows; the participants answer with their residual norm only (and,
   // when `next` is given, with the Committed and the next increment's Condensed).
-  void sendCorrection(const InterfaceSystem& correction, bool last,
-                      const wire::BeginIncrement* next);
-  wire::BeginIncrement trialLoad() const;  // the trial load of every increment
+  // `own_g`: the participants' own g_c (without the interface mismatch), for their given forces.
+  void sendCorrection(const InterfaceSystem& correction, const std::vector<Eigen::VectorXd>& own_g,
+                      bool last, const wire::BeginIncrement* next);
+  // The interface part of the residual-force correction (InterfaceForceCorrection): adds each
+  // participant's mismatch delta_i / r_est to its g; returns the participants' own g (empty
+  // without contact). `record`: keep |delta_i| / |G_i^T f_c,i| for the history.
+  std::vector<Eigen::VectorXd> addInterfaceMismatch(std::vector<CondensedSystem>& blocks,
+                                                    double r_est, bool record);
+  // F_i += r (S_i x_i - own g_i) for every participant (nothing without contact).
+  void addGivenForces(const InterfaceSystem& system, const InterfaceSolution& solution,
+                      const std::vector<Eigen::VectorXd>& own_g, double r);
+  // The contact's total forces of every participant into the InterfaceForceCorrection.
+  void takeContactForces(const InterfaceSystem& system);
+  // The trial load of every increment, with the residual step fraction of the last committed
+  // r_min.
+  wire::BeginIncrement trialLoad() const;
   std::vector<std::string> peerRoles() const;  // in peers_ order
   // The contact's total forces on a participant's points (empty without contact).
   Eigen::VectorXd contactForcesOf(const InterfaceSystem& system, std::size_t participant) const;
@@ -117,6 +132,9 @@ class Coupler {
   std::map<std::string, Peer> admitted_;
   std::unique_ptr<HistoryWriter> history_;
   std::unique_ptr<NodeToSegmentContact> contact_;
+  std::unique_ptr<InterfaceForceCorrection> interface_forces_;  // with contact only
+  std::map<std::string, double> interface_mismatch_;  // per role, at the increment's start
+  double last_r_min_ = 1;  // of the last committed increment
   std::unique_ptr<ParaViewCollection> paraview_;
   std::map<std::string, double> merged_;
   std::map<std::string, long> controlling_counts_;

@@ -23,7 +23,10 @@ const char* const kChecks[] = {
     "equilibrium.diverged", "seconds.equilibrium",
     // 1 while the die factorises by LDL^T (or LU): its tangent, springs included, was found
     // indefinite (Cholesky is retried every 50 increments, DieModel::factorize).
-    "die_indefinite_tangent"};
+    "die_indefinite_tangent",
+    // The interface part of the residual-force correction: |G^T f_c - F| / |G^T f_c| of each
+    // participant at the increment's start (coupler/InterfaceForceCorrection.hpp).
+    "interface_mismatch.sheet", "interface_mismatch.die"};
 }
 
 HistoryWriter::HistoryWriter(const std::string& path) : file_(path), path_(path) {

@@ -1,6 +1,5 @@
 #include "die_efgm/DieModel.hpp"
 
-#include "base/ResidualForceCorrection.hpp"
 #include "base/VtkPolyData.hpp"
 
 #include <chrono>
@@ -115,9 +114,12 @@ Eigen::VectorXd DieModel::outOfBalance() const {
   return body_->penaltyForce({}) + Gm_.transpose() * lambda_ - internal_force_;
 }
 
-// |R| / |f_int| of the current state (relativeNorm: of a given R).
+// |R| / |f_int| of the current state (relativeNorm: of a given R), the interface force being
+// the contact's total where there is contact (docs/protocol.md, "residual_norm").
 double DieModel::outOfBalanceNorm() const {
-  return relativeNorm(outOfBalance());
+  if (contact_lambda_.size() == 0) return relativeNorm(outOfBalance());
+  return relativeNorm(body_->penaltyForce({}) + Gm_.transpose() * contact_lambda_ -
+                      internal_force_);
 }
 
 double DieModel::relativeNorm(const Eigen::VectorXd& R) const {
@@ -131,10 +133,9 @@ CondensedSystem DieModel::condense(const IncrementLoad& load) {
   std::vector<double> target_increments(3, 0.0);  // axis, wall, piston (at most)
   if (piston_ >= 0) target_increments[piston_] = stroke_increment_;
   // The trial: the stroke's rate term plus the out-of-balance force of the committed state
-  // (residual-force correction), divided by the last committed r_min as the sheet's
-  // (base/ResidualForceCorrection.hpp).
+  // (residual-force correction), divided by the step fraction the coupler sizes it for.
   f_ = body_->penaltyForce(target_increments) - body_->penaltyForce({}) +
-       outOfBalance() / correctionStepEstimate(last_r_min_);
+       outOfBalance() / load.residual_step_fraction;
   // die { tangent_reuse }: the last new tangent again, but not before the first one, nor while
   // the tangent is indefinite (factorised by LDL^T or LU: a new one every increment then).
   // Condensed again for the same increment (the coupler undid an equilibrium iteration after
@@ -346,7 +347,6 @@ Summary DieModel::commit(double r_min) {
     throw UserError("die: commit fraction r_min must lie in (0, 1], got " + std::to_string(r_min));
   body_->commitIncrement(r_min * du_, increment_);
   before_correction_.reset();
-  last_r_min_ = r_min;
   if (piston_ >= 0) body_->penalty(piston_).target += r_min * stroke_increment_;
   stroke_ += r_min * stroke_increment_;
   lambda_ += r_min * dlambda_;
@@ -359,7 +359,7 @@ Summary DieModel::commit(double r_min) {
 CorrectionSystem DieModel::condenseCorrection() {
   CorrectionSystem c;
   f_ = outOfBalance();
-  c.residual_norm = relativeNorm(f_);
+  c.residual_norm = outOfBalanceNorm();
   u0_ = solver_.solve(f_);
   d0_ = Gm_ * u0_;
   c.g = Sp_ * d0_;
@@ -373,7 +373,7 @@ void DieModel::applyCorrection(const Eigen::VectorXd& d) {
     throw UserError("die: interface correction has " + std::to_string(d.size()) +
                     " entries, expected " + std::to_string(d0_.size()));
   if (!before_correction_)  // the committed trial's state
-    before_correction_ = Saved{body_->state(), lambda_, internal_force_};
+    before_correction_ = Saved{body_->state(), lambda_, contact_lambda_, internal_force_};
   recoverIncrement(d);
   // A correction larger than an admissible step (r2) is a diverging iteration.
   const StrainIncrementMeasure measure =
@@ -391,13 +391,14 @@ void DieModel::revertCorrection() {
   if (!before_correction_) return;  // at the committed trial's state already
   body_->restore(before_correction_->body);
   lambda_ = before_correction_->lambda;
+  contact_lambda_ = before_correction_->contact_lambda;
   internal_force_ = before_correction_->internal_force;
   before_correction_.reset();
 }
 
-// The coupler's total contact forces on the top-face points replace the die's own sum of
-// interface force increments: the contact force follows the current normal (frictionless: no
-// tangential part), which the increments, each along its own increment's normal, do not.
+// The coupler's total contact forces on the interface points, for the residual norm and the
+// summary: the die's own equilibrium keeps the forces it was given (lambda_), whose lag behind
+// the contact the coupler corrects.
 void DieModel::setContactForces(const Eigen::VectorXd& point_forces) {
   if (point_forces.size() != lambda_.size())
     throw UserError("die: " + std::to_string(point_forces.size()) +
@@ -406,7 +407,7 @@ void DieModel::setContactForces(const Eigen::VectorXd& point_forces) {
   if (!point_forces.allFinite())
     throw NumericalBreakdown("die: non-finite (NaN) contact forces after increment " +
                              std::to_string(increment_));
-  lambda_ = point_forces;  // the internal force depends on the state only: kept
+  contact_lambda_ = point_forces;
 }
 
 double DieModel::pistonForce() const {
@@ -448,7 +449,8 @@ Summary DieModel::summary() const {
   s["stroke"] = stroke_;
   s["piston_force"] = pistonForce();
   s["residual_norm"] = outOfBalanceNorm();
-  s["die_top_force_z"] = -lambda_(Eigen::seq(1, Eigen::last, 2)).sum();  // all interface points
+  const Eigen::VectorXd& top = contact_lambda_.size() ? contact_lambda_ : lambda_;
+  s["die_top_force_z"] = -top(Eigen::seq(1, Eigen::last, 2)).sum();  // all interface points
   s["die_strain_increment"] = last_strain_increment_;
   // The smallest det F, and the volume-weighted mean pressure -tr(sigma)/3 to set against the
   // volume change of the deformed boundary (the bulk law: dV/V0 ~ -p / K).

@@ -75,7 +75,8 @@ class DieModel final : public CoupledParticipant {
  private:
   void setUpBoundaryRing();
   Eigen::VectorXd outOfBalance() const;
-  double outOfBalanceNorm() const;  // |R| / |f_int| of the current state
+  // |R| / |f_int| of the current state, with the contact's total forces in place of lambda_.
+  double outOfBalanceNorm() const;
   double relativeNorm(const Eigen::VectorXd& R) const;
   void factorize(const Eigen::SparseMatrix<double>& K, const std::string& context);
   Eigen::VectorXd interfaceShift() const;
@@ -100,7 +101,13 @@ class DieModel final : public CoupledParticipant {
   std::vector<ShapeValues> boundary_shapes_;
   double boundary_volume0_ = 0;
   Eigen::SparseMatrix<double> Gm_;
-  Eigen::VectorXd lambda_;  // accumulated interface force on the die [N], 2m
+  // The interface forces given by the coupler, the sum of the steps' S d - g [N], 2m: the external
+  // force of the die's own equilibrium (the coupler corrects their lag behind the contact,
+  // InterfaceForceCorrection).
+  Eigen::VectorXd lambda_;
+  // The contact's total forces on the points (setContactForces), for the residual norm and the
+  // summary only; empty: no contact.
+  Eigen::VectorXd contact_lambda_;
   double stroke_ = 0;
   long increment_ = 0;
   // The trial increment.
@@ -136,11 +143,10 @@ class DieModel final : public CoupledParticipant {
   // Committed-state diagnostics.
   Eigen::VectorXd internal_force_;
   double last_strain_increment_ = 0;
-  double last_r_min_ = 1;  // the last committed r_min (residual-force correction)
   // The state before the last applyCorrection().
   struct Saved {
     AxisymmetricEfgBody::State body;
-    Eigen::VectorXd lambda, internal_force;
+    Eigen::VectorXd lambda, contact_lambda, internal_force;
   };
   std::optional<Saved> before_correction_;
 };

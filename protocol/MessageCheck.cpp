@@ -99,6 +99,9 @@ class Checker {
     if (!std::isfinite(b.stroke_increment()) || !std::isfinite(b.pressure_increment()) ||
         !std::isfinite(b.control_increment()))
       fail(field + " has a non-finite trial increment");
+    if (!(b.residual_step_fraction() >= 0.02 && b.residual_step_fraction() <= 1.0))
+      fail(field + ".residual_step_fraction = " + std::to_string(b.residual_step_fraction()) +
+           " outside [0.02, 1]");
   }
 
   void condensed(const wire::Condensed& c, const std::string& field) const {

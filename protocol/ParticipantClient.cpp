@@ -114,7 +114,8 @@ long ParticipantClient::exchange(CoupledParticipant& participant) {
 void ParticipantClient::condense(long k, const wire::BeginIncrement& b, wire::Condensed& c) {
   const auto start = std::chrono::steady_clock::now();
   const CondensedSystem system = participant_->condense(
-      {k, b.stroke_increment(), b.pressure_increment(), b.control_increment()});
+      {k, b.stroke_increment(), b.pressure_increment(), b.control_increment(),
+       b.residual_step_fraction()});
   // Summed: a condensation done again after a reverted iteration counts with the first one.
   next_times_.condense += secondsSince(start);
   if (system.assembly_seconds >= 0)
@@ -147,8 +148,12 @@ wire::Envelope ParticipantClient::serveIncrement(const wire::Envelope& answer) {
   const auto& commit = e.commit();
   start = std::chrono::steady_clock::now();
   Summary summary = participant_->commit(commit.r_min());
-  if (commit.contact_forces_size() > 0)
+  if (commit.contact_forces_size() > 0) {
+    // The summary of the committed state with its contact forces (residual_norm).
     participant_->setContactForces(toVector(commit.contact_forces()));
+    if (Summary current = participant_->currentSummary(); !current.empty())
+      summary = std::move(current);
+  }
   if (commit.equilibrium_iteration()) {
     times_.commit = secondsSince(start);
     return iterateEquilibrium(std::move(summary));

@@ -1,6 +1,5 @@
 #include "sheet_fem/SheetModel.hpp"
 
-#include "base/ResidualForceCorrection.hpp"
 #include "base/VtkPolyData.hpp"
 
 #include <chrono>
@@ -140,11 +139,10 @@ void SheetModel::assembleTrial(const IncrementLoad& load, Eigen::SparseMatrix<do
   Eigen::VectorXd f_int;
   assembleTangent(K, f_hat, f_int);
   trial_dq_ = prescribedIncrements(load);
-  // The coupler scales the whole trial by r_min: divide the out-of-balance force by the last
-  // committed r_min (clamped) so that about all of it is removed in this increment. (The sheet's
-  // own r2/r3 predicted it badly in coupled runs, where the die sets the step: scene A's sheet
-  // residual 1-2 % instead of 0.5 %.)
-  const double amplification = 1.0 / correctionStepEstimate(expected_step_fraction_);
+  // The coupler scales the whole trial by r_min: the out-of-balance force enters divided by the
+  // step fraction the coupler sizes the correction for (the last committed r_min, clamped), so
+  // that about all of it is removed in this increment.
+  const double amplification = 1.0 / load.residual_step_fraction;
   rhs = amplification * outOfBalance(f_int, f_hat) - K * trial_dq_;
   if (control_ == FollowerPressureControl::Pressure) rhs += load.pressure_increment * f_hat;
 }
@@ -256,7 +254,6 @@ Summary SheetModel::commit(double r_min) {
   step_dq_ = r_min * trial_dq_;
   body_.advance(step_dq_, load_.increment);
   before_correction_.reset();
-  expected_step_fraction_ = r_min;
   pressure_ += r_min * trial_dp_;
   for (size_t j = 0; j < interface_unknowns_.size(); ++j)
     interface_force_(dof_of_unknown_[interface_unknowns_[j]]) += r_min * trial_interface_force_(j);
@@ -267,8 +264,10 @@ Summary SheetModel::commit(double r_min) {
   return summary();
 }
 
-// R = p f_hat + F_c - f_int of the current state on all 3N DOFs; sets the residual norm
-// |R| / |f_ext| over the free DOFs.
+// R = p f_hat + F_c - f_int of the current state on all 3N DOFs, F_c the given interface
+// forces; sets the residual norm |R| / max(|f_ext|, |f_int|) over the free DOFs, with the
+// contact's total forces in place of F_c where there is contact (docs/protocol.md,
+// "residual_norm").
 Eigen::VectorXd SheetModel::outOfBalance() {
   Eigen::VectorXd f_int, f_hat = Eigen::VectorXd::Zero(body_.dofCount());
   body_.assembleInternal(nullptr, &f_int);
@@ -279,14 +278,25 @@ Eigen::VectorXd SheetModel::outOfBalance() {
 // The same from the current state's f_int and f_hat, assembled already.
 Eigen::VectorXd SheetModel::outOfBalance(const Eigen::VectorXd& f_int,
                                          const Eigen::VectorXd& f_hat) {
-  const Eigen::VectorXd f_ext = pressure_ * f_hat + interface_force_;
-  double num = 0, den = 0;
+  residual_f_int_ = f_int;
+  residual_f_hat_ = f_hat;
+  updateResidualNorm();
+  return pressure_ * f_hat + interface_force_ - f_int;
+}
+
+void SheetModel::updateResidualNorm() {
+  const Eigen::VectorXd& f_int = residual_f_int_;
+  const Eigen::VectorXd f_ext =
+      pressure_ * residual_f_hat_ + (contact_force_.size() ? contact_force_ : interface_force_);
+  double num = 0, ext = 0, internal = 0;
   for (int dof : dof_of_unknown_) {
     num += std::pow(f_ext(dof) - f_int(dof), 2);
-    den += f_ext(dof) * f_ext(dof);
+    ext += f_ext(dof) * f_ext(dof);
+    internal += f_int(dof) * f_int(dof);
   }
+  const double den = ext;
+  (void)internal;
   last_residual_norm_ = den > 0 ? std::sqrt(num / den) : std::sqrt(num);
-  return f_ext - f_int;
 }
 
 // The sheet's tangent is cheap and changes where points yield inside the step (an r1 step of
@@ -316,7 +326,9 @@ CorrectionSystem SheetModel::condenseCorrection() {
 
 void SheetModel::applyCorrection(const Eigen::VectorXd& x) {
   if (!before_correction_)  // the committed trial's state
-    before_correction_ = Saved{body_, pressure_, interface_force_, last_residual_norm_, step_dq_};
+    before_correction_ = Saved{body_,           pressure_,       interface_force_,
+                               contact_force_,  last_residual_norm_, residual_f_int_,
+                               residual_f_hat_, step_dq_};
   if (!x.allFinite() || x.size() != Eigen::Index(interface_unknowns_.size()))
     throw NumericalBreakdown("sheet: interface correction of size " + std::to_string(x.size()) +
                              " not finite or of the wrong size, increment " +
@@ -348,7 +360,10 @@ void SheetModel::revertCorrection() {
   body_ = before_correction_->body;
   pressure_ = before_correction_->pressure;
   interface_force_ = before_correction_->interface_force;
+  contact_force_ = before_correction_->contact_force;
   last_residual_norm_ = before_correction_->residual_norm;
+  residual_f_int_ = before_correction_->residual_f_int;
+  residual_f_hat_ = before_correction_->residual_f_hat;
   step_dq_ = before_correction_->step_dq;
   before_correction_.reset();
 }
@@ -362,7 +377,7 @@ void SheetModel::setContactForces(const Eigen::VectorXd& point_forces) {
   if (!point_forces.allFinite())
     throw NumericalBreakdown("sheet: non-finite (NaN) contact forces after increment " +
                              std::to_string(load_.increment));
-  interface_force_.setZero();
+  contact_force_ = Eigen::VectorXd::Zero(body_.dofCount());
   int p = 0;
   for (int side : {-1, +1}) {
     if ((side < 0 && !p_.bottom_face_contact) || (side > 0 && !p_.top_face_contact)) continue;
@@ -370,10 +385,11 @@ void SheetModel::setContactForces(const Eigen::VectorXd& point_forces) {
       const SheetNode& node = body_.nodes()[i];
       const Eigen::Vector2d dperp(-std::sin(node.alpha), std::cos(node.alpha));
       const Eigen::Vector2d f = point_forces.segment<2>(2 * p++);
-      interface_force_.segment<2>(kDofs * i) += f;
-      interface_force_(kDofs * i + 2) += side * 0.5 * node.thickness * dperp.dot(f);
+      contact_force_.segment<2>(kDofs * i) += f;
+      contact_force_(kDofs * i + 2) += side * 0.5 * node.thickness * dperp.dot(f);
     }
   }
+  if (residual_f_int_.size()) updateResidualNorm();
 }
 
 Summary SheetModel::summary() const {

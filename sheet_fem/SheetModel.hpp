@@ -89,6 +89,7 @@ class SheetModel : public CoupledParticipant {
   Summary summary() const;
   Eigen::VectorXd outOfBalance();
   Eigen::VectorXd outOfBalance(const Eigen::VectorXd& f_int, const Eigen::VectorXd& f_hat);
+  void updateResidualNorm();  // last_residual_norm_ from residual_f_int_, residual_f_hat_
 
   SheetParameters p_;
   SheetBody body_;
@@ -96,9 +97,15 @@ class SheetModel : public CoupledParticipant {
   bool write_vtk_ = false;  // scene output { vtk: true }
   double pressure_ = 0;
   long increment_ = 0;
-  Eigen::VectorXd interface_force_;  // F_c on all 3N DOFs
+  // The interface forces given by the coupler, the sum of the steps' S x - g, on all 3N DOFs: the
+  // external force of the sheet's own equilibrium (the coupler corrects their lag behind the
+  // contact, InterfaceForceCorrection).
+  Eigen::VectorXd interface_force_;
+  // The contact's total forces (setContactForces) on all 3N DOFs, for the residual norm only;
+  // empty: no contact, interface_force_ is the whole external interface force.
+  Eigen::VectorXd contact_force_;
   double last_residual_norm_ = 0;
-  double expected_step_fraction_ = 1;  // the last committed r_min
+  Eigen::VectorXd residual_f_int_, residual_f_hat_;  // of the last outOfBalance() evaluation
 
   // DOF map: unknown index of each nodal DOF, -1 when fixed or prescribed.
   std::vector<int> unknown_of_dof_;
@@ -121,7 +128,9 @@ class SheetModel : public CoupledParticipant {
     SheetBody body;
     double pressure;
     Eigen::VectorXd interface_force;
+    Eigen::VectorXd contact_force;
     double residual_norm;
+    Eigen::VectorXd residual_f_int, residual_f_hat;
     Eigen::VectorXd step_dq;
   };
   std::optional<SheetBody> increment_start_;  // the state before the last commit

@@ -1,4 +1,4 @@
-"""The participant's side of the flexdie wire protocol (version 3), in Python.
+"""The participant's side of the flexdie wire protocol (version 4), in Python.
 
 docs/protocol.md is the contract; this module is one implementation of it, as small as
 CoSimIO's call set:
@@ -49,7 +49,7 @@ except ImportError as _missing:  # pragma: no cover - a set-up error, explained
         f"({_missing}): put the build's python/ folder on PYTHONPATH "
         f"(PYTHONPATH=<build>/python)") from None
 
-from . import PROTOCOL_VERSION  # 3: protocol/Version.hpp, docs/protocol.md
+from . import PROTOCOL_VERSION  # 4: protocol/Version.hpp, docs/protocol.md
 
 COUPLER = "coupler"
 POLL_SLICE_MS = 50          # as the C++ client: poll in slices, look at the monitor in between
@@ -162,6 +162,9 @@ class _Check:
     def load(self, b, field):
         for name in ("stroke_increment", "pressure_increment", "control_increment"):
             self.scalar(getattr(b, name), f"{field}.{name}")
+        if not 0.02 <= b.residual_step_fraction <= 1.0:
+            self.fail(f"{field}.residual_step_fraction = {_num(b.residual_step_fraction)} "
+                      f"outside [0.02, 1]")
 
     def forces(self, values, field):
         if len(values):
@@ -274,12 +277,16 @@ class Kind(enum.Enum):
 
 class Load:
     """A trial load (BeginIncrement, or the `next` of a Commit, CorrectionIncrement, Settle)."""
-    __slots__ = ("stroke_increment", "pressure_increment", "control_increment")
+    __slots__ = ("stroke_increment", "pressure_increment", "control_increment",
+                 "residual_step_fraction")
 
     def __init__(self, b):
         self.stroke_increment = b.stroke_increment
         self.pressure_increment = b.pressure_increment
         self.control_increment = b.control_increment
+        # A participant that corrects its own out-of-balance force R adds R / this to its trial
+        # right-hand side (docs/protocol.md, "The residual-force correction").
+        self.residual_step_fraction = b.residual_step_fraction
 
     def __repr__(self):
         return (f"Load(stroke_increment={self.stroke_increment}, pressure_increment="

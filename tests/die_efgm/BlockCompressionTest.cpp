@@ -10,6 +10,7 @@
 //      (derivative by central differences, h = 1e-7); uniaxial: the lateral stretch solves
 //      sigma_rr = 0 (bisection to 1e-14), force = -sigma_zz pi R^2 l_r^2; confined: l_r = 1.
 // Tolerance (from the issue): the piston force within 1 % of the closed form at 40 %.
+#include "base/ResidualForceCorrection.hpp"
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -51,17 +52,20 @@ using test::plateAnswer;
 std::vector<double> compress(DieModel& die, const std::vector<double>& strains, int* increments) {
   std::vector<double> forces;
   long k = 0;
+  double last_r = 1;
   for (double strain : strains) {
     const double target = strain * kHeight;
     while (die.stroke() < target - 1e-12 && k < 5000) {
       IncrementLoad load;
       load.increment = ++k;
       load.stroke_increment = std::min(0.05, target - die.stroke());
+      load.residual_step_fraction = correctionStepEstimate(last_r);
       const CondensedSystem system = die.condense(load);
       const Recovery recovery = die.recover(plateAnswer(system, 1e6));
       double r = 1.0;
       for (const StepLimit& limit : recovery.limits) r = std::min(r, limit.value);
       die.commit(r);
+      last_r = r;
     }
     forces.push_back(die.pistonForce());
   }

@@ -5,6 +5,7 @@
 //   relative (from the issue), and Gm du = d to 1e-10.
 // - Scene A (SCENES.md): 24 x 19 nodes, E = 10, nu = 0.49, a few increments against a flat
 //   plate: interface geometry, summary keys, output file.
+#include "base/ResidualForceCorrection.hpp"
 #include <gtest/gtest.h>
 
 #include <Eigen/SparseLU>
@@ -29,15 +30,18 @@ SceneParameters sceneA(int nr = 24, int nz = 19) {
 }
 
 void advance(DieModel& die, int increments, double stroke_increment, bool print = false) {
+  double last_r = 1;
   for (int k = 0; k < increments; ++k) {
     IncrementLoad load;
     load.increment = k + 1;
     load.stroke_increment = stroke_increment;
+    load.residual_step_fraction = correctionStepEstimate(last_r);
     const CondensedSystem system = die.condense(load);
     const Recovery recovery = die.recover(plateAnswer(system, 1e3));
     double r = 1.0;
     for (const StepLimit& limit : recovery.limits) r = std::min(r, limit.value);
     const Summary s = die.commit(r);
+    last_r = r;
     if (print)
       std::printf("increment %d r %.3f stroke %.4f force %.2f residual %.2e\n", k + 1, r,
                   s.at("stroke"), s.at("piston_force"), s.at("residual_norm"));

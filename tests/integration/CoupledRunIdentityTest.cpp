@@ -18,8 +18,10 @@
 #include <fstream>
 #include <sstream>
 
+#include "base/ResidualForceCorrection.hpp"
 #include "base/SparseSolver.hpp"
 #include "coupler/InProcessRun.hpp"
+#include "coupler/InterfaceForceCorrection.hpp"
 #include "coupler/InterfaceSystem.hpp"
 #include "coupler/NodeToSegmentContact.hpp"
 #include "coupler/RMinimumControl.hpp"
@@ -97,10 +99,13 @@ TEST(CoupledRunIdentity, ThreeProcessesEqualTheInProcessRunOnCoarseSceneA) {
 // system and the die's full system side by side, joined by the contact matrix on the stacked
 // point displacements D = B z,
 //   (blockdiag(K_sheet, K_die) + B^T Kc B) z = [f_sheet; f_die] + B^T fc,
-// B = [G_sheet E_sheet, 0; 0, G_die] (E_sheet picks the interface unknowns).
+// B = [G_sheet E_sheet, 0; 0, G_die] (E_sheet picks the interface unknowns), and the coupler's
+// interface mismatch forces `delta` (InterfaceForceCorrection, in each participant's interface
+// DOFs) on the interface DOFs.
 Eigen::VectorXd monolithicSolve(const SheetModel& sheet, const DieModel& die,
                                 const Eigen::SparseMatrix<double>& Gs,
-                                const Eigen::SparseMatrix<double>& Gd, const ContactContribution& c) {
+                                const Eigen::SparseMatrix<double>& Gd, const ContactContribution& c,
+                                const std::vector<Eigen::VectorXd>& delta) {
   const auto& S = sheet.lastSystem();
   const Eigen::SparseMatrix<double>& Kd = die.stiffness();
   const Eigen::Index ns = S.K.rows(), nd = Kd.rows(), ms = Gs.rows(), md = Gd.rows();
@@ -130,6 +135,8 @@ Eigen::VectorXd monolithicSolve(const SheetModel& sheet, const DieModel& die,
   Eigen::VectorXd f(ns + nd);
   f << S.f, die.rightHandSide();
   f += B.transpose() * c.f;
+  f.head(ns) += E.transpose() * delta[0];
+  f.tail(nd) += die.interfaceMap().transpose() * delta[1];
   SparseSolver monolithic;
   monolithic.factorize(K, Symmetry::General, "monolithic identity test");
   return monolithic.solve(f);
@@ -164,9 +171,13 @@ IdentityRun runCoarseSceneA(long max_increments, bool correct) {
   RMinimumControl control(targets);
   std::map<std::string, double> state = {{"h", 0.0}};
   IdentityRun run;
+  // The interface part of the residual-force correction, as the coupler does it.
+  InterfaceForceCorrection forces(2);
+  double last_r = 1;
   auto compare = [&](const Eigen::SparseMatrix<double>& Gs, const Eigen::SparseMatrix<double>& Gd,
-                     const ContactContribution& c, double& worst, const char* what) {
-    const Eigen::VectorXd z = monolithicSolve(sheet, die, Gs, Gd, c);
+                     const ContactContribution& c, const std::vector<Eigen::VectorXd>& delta,
+                     double& worst, const char* what) {
+    const Eigen::VectorXd z = monolithicSolve(sheet, die, Gs, Gd, c, delta);
     const Eigen::Index ns = sheet.lastSystem().K.rows();
     const double ds = relativeDifference(z.head(ns), sheet.lastSolution());
     const double dd = relativeDifference(z.tail(z.size() - ns), die.trialNodalIncrement());
@@ -175,15 +186,28 @@ IdentityRun runCoarseSceneA(long max_increments, bool correct) {
     worst = std::max({worst, ds, dd});
   };
   auto setContactForces = [&](Eigen::Index points, Eigen::Index sheet_rows) {
-    const Eigen::VectorXd forces = contact.pointForces(points);
-    sheet.setContactForces(forces.head(sheet_rows));
-    die.setContactForces(forces.tail(forces.size() - sheet_rows));
+    const Eigen::VectorXd f = contact.pointForces(points);
+    sheet.setContactForces(f.head(sheet_rows));
+    die.setContactForces(f.tail(f.size() - sheet_rows));
+    forces.setContactForces(0, f.head(sheet_rows));
+    forces.setContactForces(1, f.tail(f.size() - sheet_rows));
+  };
+  // delta_i / r_est added to both participants' g; returns the delta_i / r_est.
+  auto addMismatch = [&](CondensedSystem& s, CondensedSystem& d, double r_est) {
+    const std::vector<Eigen::VectorXd> delta = {forces.mismatch(0, s.geometry.G) / r_est,
+                                                forces.mismatch(1, d.geometry.G) / r_est};
+    s.g += delta[0];
+    d.g += delta[1];
+    return delta;
   };
   for (bool ends = false; !ends && run.increments < max_increments;) {
     IncrementLoad load;
     load.increment = ++run.increments;
     load.stroke_increment = scene.loading.trial_increment;
+    load.residual_step_fraction = correctionStepEstimate(last_r);
     CondensedSystem cs = sheet.condense(load), cd = die.condense(load);
+    const Eigen::VectorXd gs = cs.g, gd = cd.g;
+    const std::vector<Eigen::VectorXd> delta = addMismatch(cs, cd, load.residual_step_fraction);
     const InterfaceSystem system({"sheet", "die"}, {cs, cd});
     contact.prepare(system);
     InterfaceSolution solution;
@@ -196,7 +220,7 @@ IdentityRun runCoarseSceneA(long max_increments, bool correct) {
       if (contact.evaluate(solution.point_displacements) == 0) break;
     }
     const Recovery rs = sheet.recover(solution.dx[0]), rd = die.recover(solution.dx[1]);
-    compare(cs.geometry.G, cd.geometry.G, c, run.worst_trial, "trial");
+    compare(cs.geometry.G, cd.geometry.G, c, delta, run.worst_trial, "trial");
 
     std::vector<LimitCandidate> limits;
     for (const auto* r : {&rs, &rd})
@@ -208,6 +232,9 @@ IdentityRun runCoarseSceneA(long max_increments, bool correct) {
     contact.commit(decision.r_min);
     const Summary s = sheet.commit(decision.r_min);
     die.commit(decision.r_min);
+    forces.addGiven(0, decision.r_min * (cs.S * solution.dx[0] - gs));
+    forces.addGiven(1, decision.r_min * (cd.S * solution.dx[1] - gd));
+    last_r = decision.r_min;
     setContactForces(system.pointCount(), cs.geometry.G.rows());
     state["h"] = s.at("h");
     ends = decision.ends;
@@ -223,6 +250,7 @@ IdentityRun runCoarseSceneA(long max_increments, bool correct) {
     bs.geometry = xs.geometry;
     bd.g = xd.g;
     bd.geometry = xd.geometry;
+    const std::vector<Eigen::VectorXd> delta_c = addMismatch(bs, bd, 1.0);
     const InterfaceSystem correction({"sheet", "die"}, {bs, bd});
     contact.prepareCorrection(correction);
     const ContactContribution cc = contact.contribution(correction);
@@ -230,7 +258,9 @@ IdentityRun runCoarseSceneA(long max_increments, bool correct) {
     contact.commitCorrection(x.point_displacements);
     sheet.applyCorrection(x.dx[0]);
     die.applyCorrection(x.dx[1]);
-    compare(xs.geometry.G, xd.geometry.G, cc, run.worst_correction, "correction");
+    forces.addGiven(0, bs.S * x.dx[0] - xs.g);
+    forces.addGiven(1, bd.S * x.dx[1] - xd.g);
+    compare(xs.geometry.G, xd.geometry.G, cc, delta_c, run.worst_correction, "correction");
     setContactForces(correction.pointCount(), xs.geometry.G.rows());
     const double after = std::max(sheet.condenseCorrection().residual_norm,
                                   die.condenseCorrection().residual_norm);

@@ -17,7 +17,7 @@ import zmq
 
 import coupling_pb2 as wire
 
-PROTOCOL_VERSION = 3  # protocol/Version.hpp, docs/protocol.md
+PROTOCOL_VERSION = 4  # protocol/Version.hpp, docs/protocol.md
 
 BIN = os.environ["FLEXDIE_BIN"]
 SCENES = os.path.join(os.environ["FLEXDIE_SOURCE"], "tests", "integration", "scenes")
@@ -84,7 +84,7 @@ class KilledParticipant(unittest.TestCase):
         # As many fields as the header (the stand-in's rows have no quoted commas).
         self.assertEqual(len(lines[-1].split(",")), len(lines[0].split(",")),
                          "the last history row is complete")
-        self.assertEqual(len(lines[0].split(",")), 35)
+        self.assertEqual(len(lines[0].split(",")), 37)
         print(f"killed {victim}: coupler exited after {elapsed:.2f} s, history kept {kept} rows")
 
     def test_killing_the_cpp_participant_stops_the_run(self):

@@ -46,7 +46,8 @@ class FlexdieRun(unittest.TestCase):
                           "seconds.interface_solve", "seconds.coupler_waiting",
                           "residual_norm.committed", "equilibrium.corrections",
                           "equilibrium.reverted", "equilibrium.diverged",
-                          "seconds.equilibrium", "die_indefinite_tangent"])
+                          "seconds.equilibrium", "die_indefinite_tangent",
+                          "interface_mismatch.sheet", "interface_mismatch.die"])
         self.assertEqual(history[0]["h"], "")  # the stand-in has no bulge height
         record = json.load(open(os.path.join(out, "run.json")))
         self.assertTrue(record["completed"])

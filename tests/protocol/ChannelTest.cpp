@@ -233,6 +233,7 @@ TYPED_TEST(ChannelTest, NextLoadOnlyWithTheLastCorrection) {
   i.add_dx(0.0);
   i.add_dx(0.0);
   i.mutable_next()->set_stroke_increment(1.0);
+  i.mutable_next()->set_residual_step_fraction(1.0);
   expectRejected(*link.coupler, *link.participant, e, 9,
                  "correction_increment.next is sent without last");
   i.set_last(true);
@@ -241,9 +242,18 @@ TYPED_TEST(ChannelTest, NextLoadOnlyWithTheLastCorrection) {
   wire::Envelope commit;
   commit.mutable_commit()->set_r_min(0.5);
   commit.mutable_commit()->mutable_next()->set_stroke_increment(std::nan(""));
+  commit.mutable_commit()->mutable_next()->set_residual_step_fraction(1.0);
   expectRejected(*link.coupler, *link.participant, commit, 9,
                  "commit.next has a non-finite trial increment");
   commit.mutable_commit()->mutable_next()->set_stroke_increment(1.0);
+  // The residual-force correction's step fraction: clamped to [0.02, 1] by the coupler, so
+  // anything else (0: a coupler that forgot it) is refused.
+  for (double bad : {0.0, 0.01, 1.5, std::nan("")}) {
+    commit.mutable_commit()->mutable_next()->set_residual_step_fraction(bad);
+    expectRejected(*link.coupler, *link.participant, commit, 9,
+                   "commit.next.residual_step_fraction = ");
+  }
+  commit.mutable_commit()->mutable_next()->set_residual_step_fraction(0.02);
   commit.mutable_commit()->set_equilibrium_iteration(true);  // the load comes later then
   expectRejected(*link.coupler, *link.participant, commit, 9,
                  "commit.next is sent with equilibrium_iteration");

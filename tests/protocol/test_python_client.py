@@ -28,7 +28,7 @@ from flexdie.participant import Kind
 SOURCE = os.environ.get("FLEXDIE_SOURCE",
                         os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
 N, M = 2, 3  # interface DOFs and points of the test participant
-V = fp.PROTOCOL_VERSION  # 3
+V = fp.PROTOCOL_VERSION  # 4
 
 
 def test_geometry():
@@ -104,8 +104,9 @@ class FakeCoupler:
         shutil.rmtree(self.folder, ignore_errors=True)
 
 
-def begin(stroke=0.1):
-    return wire.BeginIncrement(stroke_increment=stroke)
+def begin(stroke=0.1, residual_step_fraction=1.0):
+    return wire.BeginIncrement(stroke_increment=stroke,
+                               residual_step_fraction=residual_step_fraction)
 
 
 def interface(dx=(0.01, 0.02), forces=()):
@@ -280,10 +281,20 @@ class MalformedMessages(ClientTest):
                             answers=[test_condensed(), fp.limits()])
 
     def test_nan_in_the_next_load(self):
-        commit = wire.Commit(r_min=1.0, next=wire.BeginIncrement(pressure_increment=math.inf))
+        commit = wire.Commit(r_min=1.0, next=wire.BeginIncrement(pressure_increment=math.inf,
+                                                                 residual_step_fraction=1.0))
         self.assertRejected(self.commit_one(commit),
                             "at increment 1: commit.next.pressure_increment is not finite (inf)",
                             answers=[test_condensed(), fp.limits()])
+
+    def test_residual_step_fraction_outside_its_range(self):
+        # The coupler clamps it to [0.02, 1]; 0 is a coupler that did not set it.
+        for bad in (0.0, 0.01, 1.5):
+            with self.subTest(residual_step_fraction=bad):
+                self.assertRejected(
+                    lambda c: c.send(1, begin_increment=begin(residual_step_fraction=bad)),
+                    "message from 'coupler' at increment 1: "
+                    "begin_increment.residual_step_fraction = %g outside [0.02, 1]" % bad)
 
     def test_an_empty_envelope(self):
         def script(c):

@@ -1,5 +1,6 @@
 // The sheet as a coupled participant with interface DOFs (bottom and top faces): the Schur
 // complement condensation against the uncondensed solve, the lever arm in G, the surfaces.
+#include "base/ResidualForceCorrection.hpp"
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -19,14 +20,17 @@ SceneParameters contactScene(FollowerPressureControl control) {
 
 // A lone participant with interface DOFs: the coupler's answer without contact is x = S^-1 g.
 void advanceAlone(SheetModel& model, const IncrementLoad& trial, int increments) {
+  double last_r = 1;
   for (int k = 0; k < increments; ++k) {
     IncrementLoad load = trial;
     load.increment = model.committedIncrements() + 1;
+    load.residual_step_fraction = correctionStepEstimate(last_r);
     const CondensedSystem cs = model.condense(load);
     const Recovery rec = model.recover(cs.S.fullPivLu().solve(cs.g));
     double r = 1;
     for (const StepLimit& l : rec.limits) r = std::min(r, l.value);
     model.commit(r);
+    last_r = r;
   }
 }
 
@@ -145,25 +149,25 @@ TEST(SheetCondensation, SchurComplementOnAnArbitrarySubset) {
   EXPECT_LT(error, 1e-12);
 }
 
-// setContactForces: the coupler's point forces enter the next trial right-hand side as G^T f
-// on the interface DOFs (virtual work of the point forces); reference G^T f at the flat,
-// stress-free start (where f_int = 0), tolerance 1e-12 relative.
-TEST(SheetCondensation, ContactForcesEnterTheNextRightHandSide) {
+// setContactForces: the contact's total forces do not enter the right-hand side (the sheet keeps
+// the interface forces it was given; the coupler corrects their lag behind the contact,
+// coupler/InterfaceForceCorrection.hpp), only the residual norm: at the flat, stress-free start
+// (f_int = 0) R = G^T f is the whole external force, so residual_norm = |R| / |f_ext| = 1.
+// Tolerances: g bitwise unchanged; the norm 1e-14 (one division of two equal sums).
+TEST(SheetCondensation, ContactForcesEnterTheResidualNormOnly) {
   SceneParameters scene = contactScene(FollowerPressureControl::None);
-  SheetModel model(scene);
-  const InterfaceGeometry geo = model.interfaceGeometry();
+  SheetModel plain(scene), touched(scene);
+  const InterfaceGeometry geo = touched.interfaceGeometry();
   Eigen::VectorXd f(2 * geo.points.cols());
   for (Eigen::Index i = 0; i < f.size(); ++i) f(i) = std::sin(1.0 + i);
-  model.setContactForces(f);
   IncrementLoad load;
   load.increment = 1;
-  model.condense(load);
-  const auto& sys = model.lastSystem();
-  const Eigen::VectorXd expected = geo.G.transpose() * f;
-  Eigen::VectorXd got(expected.size());
-  for (Eigen::Index j = 0; j < got.size(); ++j) got(j) = sys.f(sys.interface[j]);
-  EXPECT_LT((got - expected).norm(), 1e-12 * expected.norm());
-  EXPECT_THROW(model.setContactForces(Eigen::VectorXd::Zero(3)), UserError);
+  load.stroke_increment = 0.1;
+  touched.setContactForces(f);
+  EXPECT_EQ(plain.condense(load).g, touched.condense(load).g);
+  EXPECT_NEAR(touched.currentSummary().at("residual_norm"), 1.0, 1e-14);
+  EXPECT_EQ(plain.currentSummary().at("residual_norm"), 0.0);
+  EXPECT_THROW(touched.setContactForces(Eigen::VectorXd::Zero(3)), UserError);
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 // Google Benchmark of the sheet: one static-explicit increment of the hydraulic bulge (condense,
 // recover, commit) in a plastic state, at 33 (scene A) and 132 (H6, 4x) elements, and the
 // whole bulge to h = 30 at 33 elements.
+#include "base/ResidualForceCorrection.hpp"
 #include <benchmark/benchmark.h>
 
 #include "SheetTestDriver.hpp"
@@ -14,14 +15,17 @@ void BM_BulgeIncrement(benchmark::State& state) {
   trial.control_increment = 0.2;
   test::driveLone(model, trial, "h", {10.0});
   long k = model.committedIncrements();
+  double last_r = 1;
   for (auto _ : state) {
     IncrementLoad load = trial;
     load.increment = ++k;
+    load.residual_step_fraction = correctionStepEstimate(last_r);
     model.condense(load);
     const Recovery rec = model.recover(Eigen::VectorXd());
     double r = 1;
     for (const StepLimit& l : rec.limits) r = std::min(r, l.value);
     benchmark::DoNotOptimize(model.commit(r));
+    last_r = r;
   }
 }
 BENCHMARK(BM_BulgeIncrement)->Arg(33)->Arg(132)->Unit(benchmark::kMicrosecond);

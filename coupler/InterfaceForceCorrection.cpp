@@ -1,0 +1,46 @@
+#include "coupler/InterfaceForceCorrection.hpp"
+
+#include "base/Error.hpp"
+
+namespace flexdie {
+
+InterfaceForceCorrection::InterfaceForceCorrection(std::size_t participants) {
+  state_.given.resize(participants);
+  state_.contact_forces.resize(participants);
+}
+
+void InterfaceForceCorrection::setContactForces(std::size_t i, const Eigen::VectorXd& f) {
+  state_.contact_forces[i] = f;
+}
+
+Eigen::VectorXd InterfaceForceCorrection::mismatch(std::size_t i,
+                                                   const Eigen::SparseMatrix<double>& G) const {
+  Eigen::VectorXd delta = Eigen::VectorXd::Zero(G.cols());
+  const Eigen::VectorXd& f = state_.contact_forces[i];
+  if (f.size()) {
+    FLEXDIE_ASSERT(f.size() == G.rows(), "contact forces and G of different point counts");
+    delta = G.transpose() * f;
+  }
+  const Eigen::VectorXd& given = state_.given[i];
+  if (given.size()) {
+    FLEXDIE_ASSERT(given.size() == G.cols(), "interface forces and G of different DOF counts");
+    delta -= given;
+  }
+  return delta;
+}
+
+void InterfaceForceCorrection::addGiven(std::size_t i, const Eigen::VectorXd& force) {
+  Eigen::VectorXd& given = state_.given[i];
+  if (given.size() == 0) given = Eigen::VectorXd::Zero(force.size());
+  given += force;
+}
+
+double InterfaceForceCorrection::relativeMismatch(std::size_t i,
+                                                  const Eigen::SparseMatrix<double>& G) const {
+  const Eigen::VectorXd& f = state_.contact_forces[i];
+  if (!f.size()) return 0;
+  const double scale = (G.transpose() * f).norm();
+  return scale > 0 ? mismatch(i, G).norm() / scale : 0.0;
+}
+
+}  // namespace flexdie
