@@ -114,17 +114,15 @@ Eigen::VectorXd DieModel::outOfBalance() const {
   return body_->penaltyForce({}) + Gm_.transpose() * lambda_ - internal_force_;
 }
 
-// |R| / |f_int| of the current state (relativeNorm: of a given R), the interface force being
-// the contact's total where there is contact (docs/protocol.md, "residual_norm").
+// |R| / max(|f_ext|, |f_int|) of the current state, f_ext the supports' penalty forces and the
+// interface forces, the contact's totals where there is contact (docs/protocol.md,
+// "residual_norm").
 double DieModel::outOfBalanceNorm() const {
-  if (contact_lambda_.size() == 0) return relativeNorm(outOfBalance());
-  return relativeNorm(body_->penaltyForce({}) + Gm_.transpose() * contact_lambda_ -
-                      internal_force_);
-}
-
-double DieModel::relativeNorm(const Eigen::VectorXd& R) const {
-  const double scale = internal_force_.norm();
-  return scale > 0 ? R.norm() / scale : 0.0;
+  const Eigen::VectorXd f_ext =
+      body_->penaltyForce({}) +
+      Gm_.transpose() * (contact_lambda_.size() ? contact_lambda_ : lambda_);
+  const double scale = std::max(f_ext.norm(), internal_force_.norm());
+  return scale > 0 ? (f_ext - internal_force_).norm() / scale : 0.0;
 }
 
 CondensedSystem DieModel::condense(const IncrementLoad& load) {

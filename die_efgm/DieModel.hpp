@@ -75,9 +75,9 @@ class DieModel final : public CoupledParticipant {
  private:
   void setUpBoundaryRing();
   Eigen::VectorXd outOfBalance() const;
-  // |R| / |f_int| of the current state, with the contact's total forces in place of lambda_.
+  // |R| / max(|f_ext|, |f_int|) of the current state, with the contact's total forces in place
+  // of lambda_.
   double outOfBalanceNorm() const;
-  double relativeNorm(const Eigen::VectorXd& R) const;
   void factorize(const Eigen::SparseMatrix<double>& K, const std::string& context);
   Eigen::VectorXd interfaceShift() const;
   void addInterfaceSprings();

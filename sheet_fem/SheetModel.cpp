@@ -294,8 +294,7 @@ void SheetModel::updateResidualNorm() {
     ext += f_ext(dof) * f_ext(dof);
     internal += f_int(dof) * f_int(dof);
   }
-  const double den = ext;
-  (void)internal;
+  const double den = std::max(ext, internal);
   last_residual_norm_ = den > 0 ? std::sqrt(num / den) : std::sqrt(num);
 }
 
