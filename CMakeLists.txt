@@ -35,6 +35,12 @@ target_link_libraries(SuiteSparse::SuiteSparse INTERFACE ${SUITESPARSE_LIBRARIES
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 
+# Install layout (docs/package.md); the rules themselves are in cmake/flexdieInstall.cmake.
+include(GNUInstallDirs)
+set(FLEXDIE_INSTALL_INCLUDEDIR ${CMAKE_INSTALL_INCLUDEDIR}/flexdie)
+set(FLEXDIE_INSTALL_DATADIR ${CMAKE_INSTALL_DATADIR}/flexdie)
+set(FLEXDIE_INSTALL_PYTHONDIR ${CMAKE_INSTALL_DATADIR}/flexdie/python)
+
 add_subdirectory(proto)
 add_subdirectory(base)
 add_subdirectory(protocol)
@@ -48,3 +54,4 @@ if(BUILD_TESTING)
   add_subdirectory(tests)
 endif()
 add_subdirectory(tests/fixtures)
+include(cmake/flexdieInstall.cmake)

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <thread>
 
 #include "base/Error.hpp"
@@ -23,31 +24,56 @@
 #ifndef FLEXDIE_SOURCE_DIR
 #define FLEXDIE_SOURCE_DIR "."
 #endif
+// An installed coupler's data folder (Python modules, tools) relative to its own folder.
+#ifndef FLEXDIE_DATADIR_FROM_BIN
+#define FLEXDIE_DATADIR_FROM_BIN "../share/flexdie"
+#endif
 
 using namespace flexdie;
 namespace fs = std::filesystem;
 
 namespace {
 
-const char* const kUsage =
+const char* const kSynopsis =
     "usage: flexdie-coupler --scene FILE [--launch] [--endpoint ENDPOINT] [--output DIR]\n"
     "                       [--run-id ID] [--progress] [--handshake-timeout SECONDS]";
+const char* const kOptions =
+    "  --scene FILE                 the scene (text format of flexdie.scene.Scene,\n"
+    "                               proto/scene.proto)\n"
+    "  --launch                     start the scene's participants on this machine (each with\n"
+    "                               --connect, --scene, --role, --run-id) and reap them\n"
+    "  --endpoint ENDPOINT          where to listen (default: ipc://DIR/coupler.ipc; e.g.\n"
+    "                               tcp://0.0.0.0:5555 for participants on other hosts)\n"
+    "  --output DIR                 the output folder (default: the scene's output.folder,\n"
+    "                               out/NAME)\n"
+    "  --run-id ID                  the run id the participants must send (default: the\n"
+    "                               scene's name)\n"
+    "  --progress                   a live progress line on stderr\n"
+    "  --handshake-timeout SECONDS  longest wait for all participants to connect (default: the\n"
+    "                               scene's numerics.handshake_timeout_s, 30)\n"
+    "  -h, --help                   print this text and exit\n"
+    "In a participant's command, {bin} is this program's folder, {source} the source tree it\n"
+    "was built from and {python} /usr/bin/python3; no command: {bin}/flexdie-ROLE.";
+const std::string kHint =
+    std::string("\n") + kSynopsis + "\n(flexdie-coupler --help explains each option)";
 
-std::map<std::string, std::string> parseOptions(int argc, char** argv) {
+// The options as key -> value; empty when --help or -h asked for the usage.
+std::optional<std::map<std::string, std::string>> parseOptions(int argc, char** argv) {
   std::map<std::string, std::string> options;
   for (int i = 1; i < argc; ++i) {
     const std::string key = argv[i];
+    if (key == "--help" || key == "-h") return std::nullopt;
     if (key == "--launch" || key == "--progress") {
       options[key.substr(2)] = "true";
     } else if (key == "--scene" || key == "--endpoint" || key == "--output" || key == "--run-id" ||
                key == "--handshake-timeout") {
-      if (i + 1 >= argc) throw UserError(key + " needs a value\n" + kUsage);
+      if (i + 1 >= argc) throw UserError(key + " needs a value" + kHint);
       options[key.substr(2)] = argv[++i];
     } else {
-      throw UserError("unknown argument '" + key + "'\n" + kUsage);
+      throw UserError("unknown argument '" + key + "'" + kHint);
     }
   }
-  if (!options.count("scene")) throw UserError(std::string("--scene is required\n") + kUsage);
+  if (!options.count("scene")) throw UserError("--scene is required" + kHint);
   return options;
 }
 
@@ -73,11 +99,30 @@ std::string defaultEndpoint(const std::string& folder) {
   return "ipc:///tmp/flexdie-" + std::to_string(getpid()) + ".ipc";
 }
 
+// Where the Python modules (PYTHONPATH of launched participants) and tools are: an installed
+// coupler (PREFIX/bin) has both in PREFIX/share/flexdie; one in a build tree has the modules in
+// the build's python/ and the tools in the source tree.
+struct DataPaths {
+  fs::path python;
+  fs::path report;  // tools/flexdie_report.py
+};
+
+DataPaths dataPaths(const fs::path& bin) {
+  const fs::path data = bin / FLEXDIE_DATADIR_FROM_BIN;
+  const fs::path installed_report = data / "tools" / "flexdie_report.py";
+  DataPaths paths{bin.parent_path() / "python",
+                  fs::exists(installed_report)
+                      ? installed_report
+                      : fs::path(FLEXDIE_SOURCE_DIR) / "tools" / "flexdie_report.py"};
+  if (fs::exists(data / "python" / "coupling_pb2.py")) paths.python = data / "python";
+  return paths;
+}
+
 // PNG plots and report.md (tools/flexdie_report.py, matplotlib) of what the folder holds, also
 // after a run that stopped early (report.md then says why); a failure here loses no data.
-void writeReport(const std::string& folder) {
-  const std::string command = std::string("/usr/bin/python3 ") + FLEXDIE_SOURCE_DIR +
-                              "/tools/flexdie_report.py '" + folder + "'";
+void writeReport(const std::string& folder, const fs::path& report) {
+  const std::string command =
+      "/usr/bin/python3 '" + report.lexically_normal().string() + "' '" + folder + "'";
   if (std::system(command.c_str()) != 0)
     std::cerr << "flexdie-coupler: warning: the report (" << command << ") failed; the run's "
               << "data in " << folder << " is complete" << std::endl;
@@ -92,17 +137,24 @@ int main(int argc, char** argv) {
   std::unique_ptr<Coupler> coupler;
   ProcessLauncher launcher;
   std::string report_folder;  // set when the scene asks for plots
+  DataPaths data;
   std::signal(SIGINT, Coupler::requestStop);   // Ctrl-C or kill: stop cleanly, keep the output
   std::signal(SIGTERM, Coupler::requestStop);
   retainFreedMemory();
   try {
-    const auto options = parseOptions(argc, argv);
+    const auto parsed = parseOptions(argc, argv);
+    if (!parsed) {
+      std::cout << kSynopsis << '\n' << kOptions << std::endl;
+      return 0;
+    }
+    const auto& options = *parsed;
     const SceneParameters scene = loadScene(options.at("scene"));
     const std::string folder =
         fs::absolute(options.count("output") ? options.at("output") : scene.output.folder);
     fs::create_directories(folder);
     if (scene.output.plots) report_folder = folder;
     const std::string bin = fs::canonical("/proc/self/exe").parent_path();
+    data = dataPaths(bin);
     const double handshake_timeout = options.count("handshake-timeout")
                                          ? secondsOption("handshake-timeout", options.at("handshake-timeout"))
                                          : scene.numerics.handshake_timeout_s;
@@ -114,7 +166,7 @@ int main(int argc, char** argv) {
     coupler = std::make_unique<Coupler>(scene, coupler_options);
 
     if (options.count("launch")) {
-      setenv("PYTHONPATH", (fs::path(bin).parent_path() / "python").c_str(), 1);
+      setenv("PYTHONPATH", data.python.lexically_normal().c_str(), 1);
       std::ofstream pids(folder + "/participants.pid");
       for (const auto& p : scene.participants) {
         auto argv_p = commandOf(p, bin);
@@ -149,7 +201,7 @@ int main(int argc, char** argv) {
     coupler->writeRecord(true, "end condition reached");
     for (const auto& failure : launcher.waitAll(10.0))
       throw UserError("after the run, participant " + failure);
-    if (!report_folder.empty()) writeReport(report_folder);
+    if (!report_folder.empty()) writeReport(report_folder, data.report);
     if (!options.count("progress"))
       std::cerr << "flexdie-coupler: " << scene.name << " finished after " << increments
                 << " increments; output in " << folder << std::endl;
@@ -168,7 +220,8 @@ int main(int argc, char** argv) {
     }
     launcher.waitAll(3.0);
     launcher.terminateAll(2.0);
-    if (!report_folder.empty() && coupler && coupler->increment() > 1) writeReport(report_folder);
+    if (!report_folder.empty() && coupler && coupler->increment() > 1)
+      writeReport(report_folder, data.report);
     return 1;
   }
 }

@@ -11,7 +11,10 @@ add_library(flexdie_protocol
   WireConversion.cpp
   ZmqChannel.cpp
 )
-target_include_directories(flexdie_protocol PUBLIC ${PROJECT_SOURCE_DIR})
+add_library(flexdie::protocol ALIAS flexdie_protocol)
+set_target_properties(flexdie_protocol PROPERTIES EXPORT_NAME protocol)  # flexdie::protocol
+target_include_directories(flexdie_protocol PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+                                                   $<INSTALL_INTERFACE:${FLEXDIE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(flexdie_protocol PUBLIC flexdie_base flexdie_proto cppzmq Threads::Threads)
 
 # Python bindings of the wire schema, for participants written in Python.

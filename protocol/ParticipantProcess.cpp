@@ -2,6 +2,7 @@
 
 #include <iostream>
 #include <map>
+#include <optional>
 
 #include "base/Error.hpp"
 #include "base/ProcessMemory.hpp"
@@ -12,23 +13,48 @@
 namespace flexdie {
 namespace {
 
-std::map<std::string, std::string> parseOptions(int argc, char** argv, const std::string& program) {
-  const std::string usage = "usage: " + program +
-                            " --scene FILE --connect ENDPOINT [--role ROLE] [--run-id ID]"
-                            " [--timeout SECONDS]";
+std::string synopsisOf(const std::string& program) {
+  return "usage: " + program + " --scene FILE --connect ENDPOINT [--role ROLE]\n" +
+         std::string(8 + program.size(), ' ') + "[--run-id ID] [--timeout SECONDS]";
+}
+
+std::string usageOf(const std::string& program, const std::string& default_role) {
+  const std::string role = default_role.empty() ? "required" : "default: " + default_role;
+  return synopsisOf(program) +
+         "\n"
+         "  --scene FILE        the scene (text format of flexdie.scene.Scene,\n"
+         "                      proto/scene.proto)\n"
+         "  --connect ENDPOINT  the coupler's ZeroMQ endpoint, e.g.\n"
+         "                      ipc://out/NAME/coupler.ipc or tcp://HOST:5555\n"
+         "  --role ROLE         this participant's role in the scene (" +
+         role +
+         ")\n"
+         "  --run-id ID         the run id sent in Hello; the coupler's must match\n"
+         "                      (default: the scene's name)\n"
+         "  --timeout SECONDS   longest wait for each message from the coupler; 0\n"
+         "                      (default): wait as long as the coupler's process lives\n"
+         "  -h, --help          print this text and exit\n"
+         "flexdie-coupler --launch passes --connect, --scene, --role and --run-id.";
+}
+
+// The options as key -> value; empty when --help or -h asked for the usage.
+std::optional<std::map<std::string, std::string>> parseOptions(int argc, char** argv,
+                                                               const std::string& program) {
+  std::string hint = "\n";  // appended, not "\n" + ...: GCC 12 warns there (-Wrestrict)
+  hint += synopsisOf(program) + "\n(" + program + " --help explains each option)";
   std::map<std::string, std::string> options;
   for (int i = 1; i < argc; ++i) {
     const std::string key = argv[i];
-    if (key == "--help" || key == "-h") throw UserError(usage);
-    if (key.rfind("--", 0) != 0 || i + 1 >= argc)
-      throw UserError("unexpected argument '" + key + "'; " + usage);
+    if (key == "--help" || key == "-h") return std::nullopt;
+    if (key.rfind("--", 0) != 0) throw UserError("unexpected argument '" + key + "'" + hint);
+    if (key != "--scene" && key != "--connect" && key != "--role" && key != "--run-id" &&
+        key != "--timeout")
+      throw UserError("unknown option " + key + hint);
+    if (i + 1 >= argc) throw UserError(key + " needs a value" + hint);
     options[key.substr(2)] = argv[++i];
   }
-  for (const auto& [key, value] : options)
-    if (key != "scene" && key != "connect" && key != "role" && key != "run-id" && key != "timeout")
-      throw UserError("unknown option --" + key + "; " + usage);
   if (!options.count("scene") || !options.count("connect"))
-    throw UserError("--scene and --connect are required; " + usage);
+    throw UserError("--scene and --connect are required" + hint);
   return options;
 }
 
@@ -52,10 +78,16 @@ int runParticipantProcess(int argc, char** argv, const std::string& program,
   std::unique_ptr<ParticipantClient> client;
   retainFreedMemory();
   try {
-    const auto options = parseOptions(argc, argv, program);
+    const auto parsed = parseOptions(argc, argv, program);
+    if (!parsed) {
+      std::cout << usageOf(program, default_role) << std::endl;
+      return 0;
+    }
+    const auto& options = *parsed;
     if (options.count("role")) role = options.at("role");
     const SceneParameters scene = loadScene(options.at("scene"));
-    const double timeout = options.count("timeout") ? secondsOption("timeout", options.at("timeout")) : 0.0;
+    const double timeout =
+        options.count("timeout") ? secondsOption("timeout", options.at("timeout")) : 0.0;
     auto participant = make(scene, role);
     ZmqChannel channel(options.at("connect"), role);
     client = std::make_unique<ParticipantClient>(

@@ -1,8 +1,8 @@
 // The whole of a participant executable's main, so that each main.cpp only wires its solver:
 //   flexdie-sheet --scene FILE --connect ENDPOINT [--role ROLE] [--run-id ID] [--timeout S]
-// Parses the options, loads the scene, connects, serves increments until the coupler finishes,
-// and turns every error into a message on stderr ("flexdie-sheet (sheet): error: ...") and a
-// non-zero exit code.
+// (--help or -h: the usage, one line per option, on stdout and exit code 0). Parses the options,
+// loads the scene, connects, serves increments until the coupler finishes, and turns every error
+// into a message on stderr ("flexdie-sheet (sheet): error: ...") and a non-zero exit code.
 #pragma once
 
 #include <functional>
