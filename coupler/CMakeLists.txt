@@ -7,6 +7,7 @@ add_library(flexdie_coupler
   InProcessRun.cpp
   InterfaceSystem.cpp
   NodeToSegmentContact.cpp
+  OutOfBalanceMonitor.cpp
   ParaViewCollection.cpp
   RigidToolSurface.cpp
   LinearTie.cpp

@@ -276,6 +276,9 @@ void Coupler::step(RMinimumControl& control, bool& ends) {
       }
     }
     merged_["seconds." + peer.role] = busy;
+    for (const auto& warning : out_of_balance_.observe(increment_, peer.role, peer.summary))
+      std::fprintf(stderr, "%sflexdie-coupler: warning: %s\n", options_.progress ? "\n" : "",
+                   warning.c_str());
   }
   if (iterate) {
     merged_["residual_norm.committed"] = iteration.residual_before;
@@ -588,6 +591,7 @@ void Coupler::writeRecord(bool completed, const std::string& end_reason) const {
   r.set_completed(completed);
   for (const auto& [k, v] : controlling_counts_) (*r.mutable_controlling_limits())[k] = v;
   for (const auto& [k, v] : merged_) (*r.mutable_final_summary())[k] = v;
+  for (const auto& w : out_of_balance_.warnings()) r.add_warnings(w);
   auto& coupler = *r.add_processes();
   coupler.set_role("coupler");
   coupler.set_software(std::string("flexdie-coupler ") + kSoftwareVersion);

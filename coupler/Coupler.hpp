@@ -17,6 +17,7 @@
 
 #include "base/CoupledParticipant.hpp"
 #include "base/SceneParameters.hpp"
+#include "coupler/OutOfBalanceMonitor.hpp"
 #include "coupler/RMinimumControl.hpp"
 #include "protocol/Channel.hpp"
 
@@ -138,6 +139,7 @@ class Coupler {
   std::unique_ptr<ParaViewCollection> paraview_;
   std::map<std::string, double> merged_;
   std::map<std::string, long> controlling_counts_;
+  OutOfBalanceMonitor out_of_balance_;
   double interface_solve_s_ = 0;
   double equilibrium_s_ = 0;   // iterateEquilibrium, wall time
   double bytes_moved_ = 0;     // bytes sent + received over all channels so far

@@ -1,0 +1,30 @@
+#include "coupler/OutOfBalanceMonitor.hpp"
+
+#include <cstdio>
+
+namespace flexdie {
+
+std::vector<std::string> OutOfBalanceMonitor::observe(long increment, const std::string& role,
+                                                      const std::map<std::string, double>& summary) {
+  std::vector<std::string> issued;
+  const auto it = summary.find("residual_norm");
+  if (it == summary.end()) {
+    if (missing_.insert(role).second)
+      issued.push_back("participant '" + role + "' reports no residual_norm (increment " +
+                       std::to_string(increment) +
+                       "): its equilibrium cannot be checked (docs/protocol.md, \"residual_norm\")");
+  } else if (!(it->second <= kBound) && exceeded_.insert(role).second) {
+    char value[32];
+    std::snprintf(value, sizeof value, "%.3g", it->second);
+    issued.push_back("participant '" + role + "' reports residual_norm = " + value +
+                     " at increment " + std::to_string(increment) + ", above " +
+                     std::to_string(int(kBound * 100)) +
+                     " %: the run is out of equilibrium there (a participant that does not "
+                     "correct its own out-of-balance force drifts so: docs/protocol.md, \"The "
+                     "residual-force correction\")");
+  }
+  for (const auto& w : issued) warnings_.push_back(w);
+  return issued;
+}
+
+}  // namespace flexdie
