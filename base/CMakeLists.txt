@@ -3,6 +3,7 @@ add_library(flexdie_base
   DenseSolver.cpp
   Error.cpp
   GaussLegendreRule.cpp
+  ParticipantResponder.cpp
   ProcessMemory.cpp
   SparseSolver.cpp
   SupernodalCholesky.cpp

@@ -1,10 +1,11 @@
 # flexdie_protocol: the shared base of every process that talks: channels (ZeroMQ, in-memory),
-# message checks, the participant client, the scene loader. The only library that includes
-# ZeroMQ or protobuf headers.
+# message checks and conversions, the participant client, the scene loader. The only library
+# that includes ZeroMQ or protobuf headers.
 add_library(flexdie_protocol
   Channel.cpp
   InprocChannel.cpp
   MessageCheck.cpp
+  MessageConversion.cpp
   ParticipantClient.cpp
   ParticipantProcess.cpp
   SceneLoader.cpp

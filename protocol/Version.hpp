@@ -1,10 +1,11 @@
 #pragma once
 
+#include "base/Version.hpp"
+
 namespace flexdie {
 
 // Wire protocol version (docs/protocol.md). Every Envelope carries it; a peer with another
 // version is rejected in the handshake, before any data.
 inline constexpr unsigned kProtocolVersion = 4;
-inline constexpr const char* kSoftwareVersion = "0.1.0";
 
 }  // namespace flexdie
