@@ -1,20 +1,31 @@
-# flexdie_coupler: interface system, contact/ties, R-minimum control, the increment loop,
-# process launching and the in-process runner. flexdie-coupler is its thin main.
-add_library(flexdie_coupler
+# flexdie_coupling: the coupling scheme: interface system, ties/contact, R-minimum, the increment
+# loop and the local participant. Plain C++ on flexdie_base only: the generated protobuf headers
+# are not on its include path, so the loop cannot see the wire format.
+add_library(flexdie_coupling
   Coupler.cpp
   HistoryWriter.cpp
   InterfaceForceCorrection.cpp
-  InProcessRun.cpp
   InterfaceSystem.cpp
+  LinearTie.cpp
+  LocalParticipant.cpp
   NodeToSegmentContact.cpp
   ParaViewCollection.cpp
   RigidToolSurface.cpp
-  LinearTie.cpp
-  ProcessLauncher.cpp
   RMinimumControl.cpp
+  WorkerThread.cpp
+)
+target_include_directories(flexdie_coupling PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(flexdie_coupling PUBLIC flexdie_base Threads::Threads)
+
+# flexdie_coupler: the coupling scheme wired to its participants: process launching and the
+# in-process runner (local participants, or remote ones over channels). flexdie-coupler is its
+# thin main.
+add_library(flexdie_coupler
+  InProcessRun.cpp
+  ProcessLauncher.cpp
 )
 target_include_directories(flexdie_coupler PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(flexdie_coupler PUBLIC flexdie_protocol)
+target_link_libraries(flexdie_coupler PUBLIC flexdie_coupling flexdie_protocol)
 
 add_executable(flexdie-coupler main.cpp)
 target_compile_definitions(flexdie-coupler PRIVATE FLEXDIE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

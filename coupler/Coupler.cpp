@@ -1,25 +1,21 @@
 #include "coupler/Coupler.hpp"
 
-#include <google/protobuf/util/json_util.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
-#include <algorithm>
 
 #include "base/Error.hpp"
 #include "base/ResidualForceCorrection.hpp"
+#include "base/Version.hpp"
 #include "coupler/HistoryWriter.hpp"
 #include "coupler/InterfaceForceCorrection.hpp"
+#include "coupler/InterfaceSolveObserver.hpp"
 #include "coupler/InterfaceSystem.hpp"
 #include "coupler/LinearTie.hpp"
 #include "coupler/NodeToSegmentContact.hpp"
 #include "coupler/ParaViewCollection.hpp"
-#include "protocol/SceneLoader.hpp"
-#include "protocol/Version.hpp"
-#include "protocol/WireConversion.hpp"
-#include "run_record.pb.h"
 
 namespace flexdie {
 namespace {
@@ -50,57 +46,20 @@ Coupler::Coupler(SceneParameters scene, CouplerOptions options)
 
 Coupler::~Coupler() = default;
 
-void Coupler::admit(std::unique_ptr<Channel> channel) {
-  const wire::Envelope e = channel->receive(scene_.numerics.handshake_timeout_s);
-  if (!e.has_hello()) throw UserError("'" + channel->peer() + "' did not start with Hello");
-  const auto& hello = e.hello();
-  const auto missing = missingRoles();
-  std::string refusal;
-  if (std::find(missing.begin(), missing.end(), hello.role()) == missing.end())
-    refusal = admitted_.count(hello.role())
-                  ? "role '" + hello.role() + "' connected twice"
-                  : "role '" + hello.role() + "' is not a participant of scene '" + scene_.name + "'";
-  else if (hello.run_id() != options_.run_id)
-    refusal = "run id '" + hello.run_id() + "' differs from the coupler's '" + options_.run_id + "'";
-  if (!refusal.empty()) {
-    wire::Envelope abort;
-    abort.mutable_abort()->set_reason(refusal);
-    channel->send(abort, 0);
-    throw UserError("handshake refused: " + refusal);
+void Coupler::setParticipants(std::vector<std::unique_ptr<ParticipantLink>> participants) {
+  FLEXDIE_ASSERT(peers_.empty(), "the coupler's participants are set once");
+  std::vector<Peer> peers;
+  for (const auto& p : scene_.participants) {
+    const auto it = std::find_if(participants.begin(), participants.end(),
+                                 [&](const auto& link) { return link && link->role() == p.role; });
+    if (it == participants.end()) throw UserError("participant '" + p.role + "' is missing");
+    peers.push_back({std::move(*it), {}});
   }
-  channel->setPeerShape({hello.interface_dofs(),
-                         static_cast<unsigned>(hello.geometry().points_size() / 2), true});
-  wire::Envelope welcome;
-  welcome.mutable_welcome()->set_run_id(options_.run_id);
-  welcome.mutable_welcome()->set_output_folder(options_.output_folder);
-  channel->send(welcome, 0);
-  admitted_[hello.role()] = Peer{hello.role(), std::move(channel), {}, {}, hello.software()};
-  if (allAdmitted())
-    for (const auto& p : scene_.participants) peers_.push_back(std::move(admitted_.at(p.role)));
-}
-
-std::vector<std::string> Coupler::missingRoles() const {
-  std::vector<std::string> missing;
-  if (!peers_.empty()) return missing;
-  for (const auto& p : scene_.participants)
-    if (!admitted_.count(p.role)) missing.push_back(p.role);
-  return missing;
-}
-
-void Coupler::handshake(std::vector<std::unique_ptr<Channel>> channels) {
-  for (auto& channel : channels) admit(std::move(channel));
-  if (!allAdmitted()) throw UserError("participant '" + missingRoles().front() + "' never said Hello");
-}
-
-wire::Envelope Coupler::expect(Peer& peer, int body, const char* what) {
-  wire::Envelope e = peer.channel->receive(scene_.numerics.reply_timeout_s);
-  if (e.has_abort())
-    throw UserError("participant '" + peer.role + "' stopped the run: " + e.abort().reason());
-  if (e.body_case() != body)
-    throw UserError("protocol error: expected " + std::string(what) + " from '" + peer.role +
-                    "' at increment " + std::to_string(increment_) + ", got message type " +
-                    std::to_string(static_cast<int>(e.body_case())));
-  return e;
+  for (const auto& link : participants)
+    if (link)
+      throw UserError("participant '" + link->role() + "' is not a participant of scene '" +
+                      scene_.name + "', or given twice");
+  peers_ = std::move(peers);
 }
 
 long Coupler::run() {
@@ -116,95 +75,45 @@ long Coupler::run() {
     ++increment_;
     step(control, ends);
   }
-  for (auto& peer : peers_) {
-    wire::Envelope finish;
-    finish.mutable_finish()->set_reason("end condition reached");
-    peer.channel->send(finish, increment_);
-  }
+  for (auto& peer : peers_) peer.link->finish(increment_, "end condition reached");
   return increment_;
 }
 
-wire::BeginIncrement Coupler::trialLoad() const {
-  wire::BeginIncrement b;
+IncrementLoad Coupler::trialLoad(long increment) const {
+  IncrementLoad load;
+  load.increment = increment;
   const double trial = scene_.loading.trial_increment;
   switch (scene_.loading.control) {
-    case LoadControl::Stroke: b.set_stroke_increment(trial); break;
-    case LoadControl::Pressure: b.set_pressure_increment(trial); break;
-    case LoadControl::PoleRise: b.set_control_increment(trial); break;
+    case LoadControl::Stroke: load.stroke_increment = trial; break;
+    case LoadControl::Pressure: load.pressure_increment = trial; break;
+    case LoadControl::PoleRise: load.control_increment = trial; break;
   }
-  b.set_residual_step_fraction(correctionStepEstimate(last_r_min_));
-  return b;
+  load.residual_step_fraction = correctionStepEstimate(last_r_min_);
+  return load;
 }
-
-namespace {
-CondensedSystem condensedOf(const wire::Condensed& c) {
-  CondensedSystem block;
-  block.S = fromWire(c.s(), c.s_sparse());
-  block.g = toVector(c.g());
-  block.geometry = fromWire(c.geometry());
-  block.symmetric = c.symmetric();
-  return block;
-}
-}  // namespace
 
 void Coupler::step(RMinimumControl& control, bool& ends) {
   const auto increment_start = std::chrono::steady_clock::now();
-  const std::vector<std::string> roles = peerRoles();
-  // This increment's Condensed came with the last Committed (protocol version 3), or is asked
-  // for now.
-  std::vector<CondensedSystem> blocks = std::move(ahead_);
-  ahead_.clear();
-  if (blocks.empty()) {
-    wire::Envelope begin;
-    *begin.mutable_begin_increment() = trialLoad();
-    for (auto& peer : peers_) peer.channel->send(begin, increment_);
-    for (auto& peer : peers_)
-      blocks.push_back(
-          condensedOf(expect(peer, wire::Envelope::kCondensed, "Condensed").condensed()));
-  }
+  std::vector<CondensedSystem> blocks = condensedSystems();
   const auto solve_start = std::chrono::steady_clock::now();
   if (contact_ && !interface_forces_)
     interface_forces_ = std::make_unique<InterfaceForceCorrection>(peers_.size());
-  const std::vector<Eigen::VectorXd> own_g =
+  const InterfaceMismatch mismatch =
       addInterfaceMismatch(blocks, correctionStepEstimate(last_r_min_), true);
-  const InterfaceSystem system(roles, std::move(blocks));
+  const InterfaceSystem system(peerRoles(), std::move(blocks));
   const ContactContribution ties = linearTies(system, scene_.ties);
   if (contact_) contact_->prepare(system);
-  // Contact states due at r = 0 are switched at once and the interface system solved again:
-  // S_i and g_i hold for the whole increment, so this needs no new message.
-  InterfaceSolution solution;
-  for (int pass = 0;; ++pass) {
-    ContactContribution c = ties;
-    if (contact_) {
-      const ContactContribution cc = contact_->contribution(system);
-      c.K += cc.K;
-      c.f += cc.f;
-      c.symmetric = c.symmetric && cc.symmetric;
-    }
-    solution = system.solve(c, "increment " + std::to_string(increment_), scene_.output.coupling_study);
-    if (!contact_ || contact_->evaluate(solution.point_displacements) == 0) break;
-    if (pass >= 100)
-      throw NumericalBreakdown("increment " + std::to_string(increment_) +
-                               ": contact states did not settle after 100 re-solves");
-  }
+  ContactContribution contribution;
+  const InterfaceSolution solution = solveTrial(system, ties, contribution);
   const double solve_s = since(solve_start);
   interface_solve_s_ += solve_s;
-
-  for (std::size_t i = 0; i < peers_.size(); ++i) {
-    wire::Envelope answer;
-    assign(solution.dx[i], *answer.mutable_interface_increment()->mutable_dx());
-    assign(solution.point_forces[i], *answer.mutable_interface_increment()->mutable_point_forces());
-    peers_[i].channel->send(answer, increment_);
-  }
+  const InterfaceSolve observed{false, increment_, system, contribution, solution, mismatch.added};
+  if (observer_) observer_->solved(observed);
 
   std::vector<LimitCandidate> limits;
   std::map<std::string, double> increments;
-  for (auto& peer : peers_) {
-    const wire::Envelope e = expect(peer, wire::Envelope::kLimits, "Limits");
-    for (const auto& l : e.limits().limits())
-      limits.push_back({l.value(), l.kind(), peer.role, l.where()});
-    for (const auto& [name, value] : e.limits().quantity_increments()) increments.emplace(name, value);
-  }
+  recoverTrial(solution, limits, increments);
+  if (observer_) observer_->answered(observed);
   if (contact_)
     for (const auto& l : contact_->limits()) limits.push_back(l);
   StepDecision decision = control.decide(limits, merged_, increments);
@@ -227,37 +136,94 @@ void Coupler::step(RMinimumControl& control, bool& ends) {
   // participants answer with its Condensed.
   const bool goes_on = !ends && increment_ < scene_.end.max_increments && !stop_signal_;
   last_r_min_ = decision.r_min;
-  const wire::BeginIncrement next = trialLoad();
-  wire::Envelope commit;
-  commit.mutable_commit()->set_r_min(decision.r_min);
-  commit.mutable_commit()->set_controlling_limit(decision.controlling);
-  commit.mutable_commit()->set_equilibrium_iteration(iterate);
-  if (!iterate) {
-    for (const auto& tag : decision.output_tags) commit.mutable_commit()->add_output_tags(tag);
-    if (goes_on) *commit.mutable_commit()->mutable_next() = next;
-  }
+  std::optional<IncrementLoad> next;
+  if (goes_on) next = trialLoad(increment_ + 1);
   if (contact_) contact_->commit(decision.r_min);
-  addGivenForces(system, solution, own_g, decision.r_min);
+  addGivenForces(system, solution, mismatch.own_g, decision.r_min);
   takeContactForces(system);
-  for (std::size_t i = 0; i < peers_.size(); ++i) {
-    assign(contactForcesOf(system, i), *commit.mutable_commit()->mutable_contact_forces());
-    peers_[i].channel->send(commit, increment_);
-  }
+  postCommit(system, decision, iterate, next);
   EquilibriumIteration iteration;
-  std::vector<wire::Committed> committed;  // each participant's, in peers_ order
-  if (iterate)
-    iteration =
-        iterateEquilibrium(system, decision.output_tags, goes_on ? &next : nullptr, committed);
+  std::vector<CommittedAnswer> committed;  // each participant's, in peers_ order
+  if (iterate) iteration = iterateEquilibrium(system, decision.output_tags, next, committed);
   if (committed.empty())
-    for (auto& peer : peers_)
-      committed.push_back(expect(peer, wire::Envelope::kCommitted, "Committed").committed());
+    for (auto& peer : peers_) committed.push_back(peer.link->collectCommitted());
 
+  mergeSummaries(committed);
+  recordIncrement(decision, iterate ? &iteration : nullptr, since(increment_start), solve_s, system,
+                  solution);
+  progress(decision, ends);
+  checkPenetration();
+  if (goes_on) takeNextCondensed(committed);
+}
+
+std::vector<CondensedSystem> Coupler::condensedSystems() {
+  std::vector<CondensedSystem> blocks = std::move(ahead_);
+  ahead_.clear();
+  if (!blocks.empty()) return blocks;
+  const IncrementLoad load = trialLoad(increment_);
+  for (auto& peer : peers_) peer.link->postBegin(load);
+  for (auto& peer : peers_) blocks.push_back(peer.link->collectCondensed());
+  return blocks;
+}
+
+// Contact states due at r = 0 are switched at once and the interface system solved again: S_i
+// and g_i hold for the whole increment, so this needs no new message.
+InterfaceSolution Coupler::solveTrial(const InterfaceSystem& system,
+                                      const ContactContribution& ties, ContactContribution& used) {
+  InterfaceSolution solution;
+  for (int pass = 0;; ++pass) {
+    ContactContribution c = ties;
+    if (contact_) {
+      const ContactContribution cc = contact_->contribution(system);
+      c.K += cc.K;
+      c.f += cc.f;
+      c.symmetric = c.symmetric && cc.symmetric;
+    }
+    solution = system.solve(c, "increment " + std::to_string(increment_), scene_.output.coupling_study);
+    used = std::move(c);
+    if (!contact_ || contact_->evaluate(solution.point_displacements) == 0) return solution;
+    if (pass >= 100)
+      throw NumericalBreakdown("increment " + std::to_string(increment_) +
+                               ": contact states did not settle after 100 re-solves");
+  }
+}
+
+void Coupler::recoverTrial(const InterfaceSolution& solution, std::vector<LimitCandidate>& limits,
+                           std::map<std::string, double>& increments) {
+  for (std::size_t i = 0; i < peers_.size(); ++i)
+    peers_[i].link->postInterfaceIncrement(increment_,
+                                           {solution.dx[i], solution.point_forces[i]});
+  for (auto& peer : peers_) {
+    const Recovery recovery = peer.link->collectRecovery();
+    for (const auto& l : recovery.limits)
+      limits.push_back({l.value, l.kind, peer.link->role(), l.where});
+    for (const auto& [name, value] : recovery.quantity_increments) increments.emplace(name, value);
+  }
+}
+
+void Coupler::postCommit(const InterfaceSystem& system, const StepDecision& decision, bool iterate,
+                         const std::optional<IncrementLoad>& next) {
+  CommitOrder order;
+  order.r_min = decision.r_min;
+  order.controlling_limit = decision.controlling;
+  order.equilibrium_iteration = iterate;
+  if (!iterate) {
+    order.output_tags = decision.output_tags;
+    order.next = next;
+  }
+  for (std::size_t i = 0; i < peers_.size(); ++i) {
+    order.contact_forces = contactForcesOf(system, i);
+    peers_[i].link->postCommit(increment_, order);
+  }
+}
+
+void Coupler::mergeSummaries(const std::vector<CommittedAnswer>& committed) {
   merged_.clear();
   for (std::size_t i = 0; i < peers_.size(); ++i) {
     Peer& peer = peers_[i];
-    peer.summary.clear();
+    const std::string& role = peer.link->role();
     double busy = 0;  // the participant's own work in this increment [s]
-    for (const auto& [name, value] : committed[i].summary()) {
+    for (const auto& [name, value] : committed[i].summary) {
       if (name.rfind("time.", 0) == 0) {
         if (name == "time.transport_s") {
           peer.phases["transport"] = value;  // cumulative
@@ -265,31 +231,33 @@ void Coupler::step(RMinimumControl& control, bool& ends) {
           peer.phases[name.substr(5, name.size() - 7)] += value;
           busy += value;
         }
+      } else if (name == "residual_norm") {  // the largest of the participants', and each one's
+        merged_["residual_norm." + role] = value;
+        merged_["residual_norm"] = std::max(merged_["residual_norm"], value);
       } else {
-        peer.summary[name] = value;
-        if (name == "residual_norm") {  // the largest of the participants', and each one's
-          merged_["residual_norm." + peer.role] = value;
-          merged_["residual_norm"] = std::max(merged_["residual_norm"], value);
-        } else {
-          merged_.emplace(name, value);
-        }
+        merged_.emplace(name, value);
       }
     }
-    merged_["seconds." + peer.role] = busy;
+    merged_["seconds." + role] = busy;
   }
-  if (iterate) {
-    merged_["residual_norm.committed"] = iteration.residual_before;
-    merged_["equilibrium.corrections"] = iteration.accepted;
-    merged_["equilibrium.reverted"] = iteration.reverted ? 1.0 : 0.0;
-    merged_["equilibrium.diverged"] = iteration.diverged.empty() ? 0.0 : 1.0;
-    merged_["seconds.equilibrium"] = iteration.seconds;
-    equilibrium_s_ += iteration.seconds;
+}
+
+void Coupler::recordIncrement(const StepDecision& decision, const EquilibriumIteration* iteration,
+                              double increment_seconds, double solve_seconds,
+                              const InterfaceSystem& system, const InterfaceSolution& solution) {
+  if (iteration) {
+    merged_["residual_norm.committed"] = iteration->residual_before;
+    merged_["equilibrium.corrections"] = iteration->accepted;
+    merged_["equilibrium.reverted"] = iteration->reverted ? 1.0 : 0.0;
+    merged_["equilibrium.diverged"] = iteration->diverged.empty() ? 0.0 : 1.0;
+    merged_["seconds.equilibrium"] = iteration->seconds;
+    equilibrium_s_ += iteration->seconds;
   }
-  merged_["seconds.increment"] = since(increment_start);
-  merged_["seconds.interface_solve"] = solve_s;
+  merged_["seconds.increment"] = increment_seconds;
+  merged_["seconds.interface_solve"] = solve_seconds;
   merged_["interface.unknowns"] = double(system.dofCount());
   if (scene_.output.coupling_study) merged_["interface.condition"] = solution.condition;
-  const ChannelTotals totals = channelTotals();
+  const LinkTraffic totals = trafficTotals();
   merged_["bytes.increment"] = totals.bytes_sent + totals.bytes_received - bytes_moved_;
   merged_["seconds.coupler_waiting"] = totals.seconds_waiting - seconds_waited_;
   bytes_moved_ = totals.bytes_sent + totals.bytes_received;
@@ -297,25 +265,22 @@ void Coupler::step(RMinimumControl& control, bool& ends) {
   if (contact_)
     for (const auto& [name, value] : contact_->summary()) merged_[name] = value;
   for (const auto& [role, value] : interface_mismatch_) merged_["interface_mismatch." + role] = value;
-  for (const auto& tag : decision.output_tags) paraview_->add(paraviewTime(), roles, tag);
+  for (const auto& tag : decision.output_tags) paraview_->add(paraviewTime(), peerRoles(), tag);
   ++controlling_counts_[decision.controlling_kind];
   history_->write(increment_, merged_, decision.r_min, decision.controlling);
-  progress(decision, ends);
-  checkPenetration();
-  // The next increment's Condensed; a participant that could not condense it has answered
-  // without it and sends Abort now (the expect throws with its reason).
-  if (goes_on)
-    for (std::size_t i = 0; i < peers_.size(); ++i)
-      ahead_.push_back(condensedOf(committed[i].has_next()
-                                       ? committed[i].next()
-                                       : expect(peers_[i], wire::Envelope::kCondensed,
-                                                "the next increment's Condensed (Committed.next)")
-                                             .condensed()));
+}
+
+// A participant that could not condense the next increment has answered without it, and its
+// collectCondensed() throws with its reason.
+void Coupler::takeNextCondensed(std::vector<CommittedAnswer>& committed) {
+  for (std::size_t i = 0; i < peers_.size(); ++i)
+    ahead_.push_back(committed[i].next ? std::move(*committed[i].next)
+                                       : peers_[i].link->collectCondensed());
 }
 
 std::vector<std::string> Coupler::peerRoles() const {
   std::vector<std::string> roles;
-  for (const auto& peer : peers_) roles.push_back(peer.role);
+  for (const auto& peer : peers_) roles.push_back(peer.link->role());
   return roles;
 }
 
@@ -325,17 +290,19 @@ Eigen::VectorXd Coupler::contactForcesOf(const InterfaceSystem& system, std::siz
   return f.segment(2 * system.pointOffset(i), 2 * system.blocks()[i].geometry.points.cols());
 }
 
-std::vector<Eigen::VectorXd> Coupler::addInterfaceMismatch(std::vector<CondensedSystem>& blocks,
-                                                           double r_est, bool record) {
-  std::vector<Eigen::VectorXd> own_g;
-  if (!interface_forces_) return own_g;
+Coupler::InterfaceMismatch Coupler::addInterfaceMismatch(std::vector<CondensedSystem>& blocks,
+                                                         double r_est, bool record) {
+  InterfaceMismatch mismatch;
+  if (!interface_forces_) return mismatch;
   for (std::size_t i = 0; i < blocks.size(); ++i) {
-    own_g.push_back(blocks[i].g);
+    mismatch.own_g.push_back(blocks[i].g);
     const Eigen::SparseMatrix<double>& G = blocks[i].geometry.G;
-    blocks[i].g += interface_forces_->mismatch(i, G) / r_est;
-    if (record) interface_mismatch_[peers_[i].role] = interface_forces_->relativeMismatch(i, G);
+    mismatch.added.push_back(interface_forces_->mismatch(i, G) / r_est);
+    blocks[i].g += mismatch.added.back();
+    if (record)
+      interface_mismatch_[peers_[i].link->role()] = interface_forces_->relativeMismatch(i, G);
   }
-  return own_g;
+  return mismatch;
 }
 
 void Coupler::addGivenForces(const InterfaceSystem& system, const InterfaceSolution& solution,
@@ -361,60 +328,65 @@ constexpr double kEquilibriumTolerance = 1e-5;
 // One Correction from every participant into the blocks (g, geometry, and S when sent); returns
 // the largest residual norm, and in `diverged` a participant's reason if it could not apply the
 // last correction.
-double Coupler::receiveCorrections(std::vector<CondensedSystem>& blocks, std::string& diverged,
-                                   std::vector<wire::Committed>* committed) {
+double Coupler::collectCorrections(std::vector<CondensedSystem>& blocks, std::string& diverged,
+                                   std::vector<CommittedAnswer>* committed) {
   double residual = 0;
   diverged.clear();
   for (std::size_t i = 0; i < peers_.size(); ++i) {
-    const wire::Envelope e = expect(peers_[i], wire::Envelope::kCorrection, "Correction");
-    const auto& c = e.correction();
-    if (committed) {  // without it only when diverged: the Settle that undoes it follows
-      if (!c.has_committed() && c.diverged().empty())
-        throw UserError("protocol error: the last Correction from '" + peers_[i].role +
-                        "' at increment " + std::to_string(increment_) +
-                        " lacks the Committed asked for by CorrectionIncrement.next");
-      committed->push_back(c.committed());
+    CorrectionAnswer c = peers_[i].link->collectCorrection();
+    // Without the Committed only when diverged: the Settle that undoes it follows.
+    if (committed) committed->push_back(c.committed ? std::move(*c.committed) : CommittedAnswer{});
+    if (!c.residualOnly()) {
+      blocks[i].g = std::move(c.system.g);
+      blocks[i].geometry = std::move(c.system.geometry);
     }
-    if (c.g_size() > 0 || c.geometry().points_size() > 0) {  // not residual-only
-      blocks[i].g = toVector(c.g());
-      blocks[i].geometry = fromWire(c.geometry());
+    if (c.system.S && c.system.S->rows() > 0) {
+      blocks[i].S = std::move(*c.system.S);
+      blocks[i].symmetric = c.system.symmetric;
     }
-    if (c.s().rows() > 0 || c.s_sparse().rows() > 0) {
-      blocks[i].S = fromWire(c.s(), c.s_sparse());
-      blocks[i].symmetric = c.symmetric();
-    }
-    residual = std::max(residual, c.residual_norm());
-    if (!c.diverged().empty()) diverged = peers_[i].role + ": " + c.diverged();
+    residual = std::max(residual, c.system.residual_norm);
+    if (!c.diverged.empty()) diverged = peers_[i].link->role() + ": " + c.diverged;
   }
   return residual;
 }
 
 // The correction's interface solve: the ties, the contact with the active points re-projected
-// and their whole gap, committed in full into the contact; sent to every participant.
-void Coupler::sendCorrection(const InterfaceSystem& correction,
-                             const std::vector<Eigen::VectorXd>& own_g, bool last,
-                             const wire::BeginIncrement* next) {
-  ContactContribution c = linearTies(correction, scene_.ties);
+// and their whole gap, committed in full into the contact.
+InterfaceSolution Coupler::solveCorrection(const InterfaceSystem& correction,
+                                           const std::vector<Eigen::VectorXd>& own_g,
+                                           ContactContribution& used) {
+  used = linearTies(correction, scene_.ties);
   if (contact_) {
     contact_->prepareCorrection(correction);
     const ContactContribution cc = contact_->contribution(correction);
-    c.K += cc.K;
-    c.f += cc.f;
-    c.symmetric = c.symmetric && cc.symmetric;
+    used.K += cc.K;
+    used.f += cc.f;
+    used.symmetric = used.symmetric && cc.symmetric;
   }
-  const InterfaceSolution solution =
-      correction.solve(c, "equilibrium iteration, increment " + std::to_string(increment_));
+  InterfaceSolution solution =
+      correction.solve(used, "equilibrium iteration, increment " + std::to_string(increment_));
   if (contact_) contact_->commitCorrection(solution.point_displacements);
   addGivenForces(correction, solution, own_g, 1.0);
   takeContactForces(correction);
+  return solution;
+}
+
+void Coupler::postCorrections(const InterfaceSystem& correction, const InterfaceSolution& solution,
+                              bool last, const std::optional<IncrementLoad>& next) {
   for (std::size_t i = 0; i < peers_.size(); ++i) {
-    wire::Envelope answer;
-    auto& a = *answer.mutable_correction_increment();
-    assign(solution.dx[i], *a.mutable_dx());
-    assign(contactForcesOf(correction, i), *a.mutable_contact_forces());
-    a.set_last(last);
-    if (last && next) *a.mutable_next() = *next;
-    peers_[i].channel->send(answer, increment_);
+    CorrectionIncrement order{solution.dx[i], contactForcesOf(correction, i), last, std::nullopt};
+    if (last) order.next = next;
+    peers_[i].link->postCorrection(increment_, order);
+  }
+}
+
+void Coupler::postSettle(const InterfaceSystem& system, bool revert,
+                         const std::vector<std::string>& output_tags,
+                         const std::optional<IncrementLoad>& next) {
+  SettleOrder order{revert, {}, output_tags, next};
+  for (std::size_t i = 0; i < peers_.size(); ++i) {
+    order.contact_forces = contactForcesOf(system, i);
+    peers_[i].link->postSettle(increment_, order);
   }
 }
 
@@ -430,13 +402,13 @@ void Coupler::sendCorrection(const InterfaceSystem& correction,
 // 2^(k-1) increments (at most kMaxEquilibriumBackoff) do not iterate.
 Coupler::EquilibriumIteration Coupler::iterateEquilibrium(const InterfaceSystem& system,
                                                           const std::vector<std::string>& tags,
-                                                          const wire::BeginIncrement* next,
-                                                          std::vector<wire::Committed>& committed) {
+                                                          const std::optional<IncrementLoad>& next,
+                                                          std::vector<CommittedAnswer>& committed) {
   const auto start = std::chrono::steady_clock::now();
   EquilibriumIteration out;
   std::vector<CondensedSystem> blocks = system.blocks();
   const std::vector<std::string> roles = peerRoles();
-  out.residual_before = receiveCorrections(blocks, out.diverged, nullptr);
+  out.residual_before = collectCorrections(blocks, out.diverged, nullptr);
   double residual = out.residual_before;
   // Undone as a whole, not per correction: a single correction may raise the residual where
   // points change state, the next, with their new tangent, then removes it.
@@ -450,9 +422,16 @@ Coupler::EquilibriumIteration Coupler::iterateEquilibrium(const InterfaceSystem&
     // The last correction carries the next increment's load: its answers then carry the
     // Committed and the next Condensed, and no Settle is needed unless the iteration is undone.
     const bool last = k + 1 == scene_.numerics.equilibrium_iterations;
-    const std::vector<Eigen::VectorXd> own_g = addInterfaceMismatch(blocks, 1.0, false);
-    sendCorrection(InterfaceSystem(roles, blocks), own_g, last, next);
-    residual = receiveCorrections(blocks, out.diverged, last && next ? &committed : nullptr);
+    const InterfaceMismatch mismatch = addInterfaceMismatch(blocks, 1.0, false);
+    const InterfaceSystem correction(roles, blocks);
+    ContactContribution contribution;
+    const InterfaceSolution solution = solveCorrection(correction, mismatch.own_g, contribution);
+    const InterfaceSolve observed{true, increment_, correction, contribution, solution,
+                                  mismatch.added};
+    if (observer_) observer_->solved(observed);
+    postCorrections(correction, solution, last, next);
+    residual = collectCorrections(blocks, out.diverged, last && next ? &committed : nullptr);
+    if (observer_) observer_->answered(observed);
     ++out.accepted;
   }
   if (out.accepted > 0 && (!out.diverged.empty() || !(residual < out.residual_before))) {
@@ -463,14 +442,7 @@ Coupler::EquilibriumIteration Coupler::iterateEquilibrium(const InterfaceSystem&
   }
   if (out.reverted || committed.empty()) {
     committed.clear();  // the answers' Committed described the undone state
-    wire::Envelope settle;
-    settle.mutable_settle()->set_revert(out.reverted);
-    for (const auto& tag : tags) settle.mutable_settle()->add_output_tags(tag);
-    if (next) *settle.mutable_settle()->mutable_next() = *next;
-    for (std::size_t i = 0; i < peers_.size(); ++i) {
-      assign(contactForcesOf(system, i), *settle.mutable_settle()->mutable_contact_forces());
-      peers_[i].channel->send(settle, increment_);
-    }
+    postSettle(system, out.reverted, tags, next);
   }
   failed_iterations_ = out.reverted ? failed_iterations_ + 1 : 0;
   if (failed_iterations_ > 0)
@@ -490,12 +462,13 @@ double Coupler::paraviewTime() const {
   return time;
 }
 
-Coupler::ChannelTotals Coupler::channelTotals() const {
-  ChannelTotals t;
+LinkTraffic Coupler::trafficTotals() const {
+  LinkTraffic t;
   for (const auto& peer : peers_) {
-    t.bytes_sent += double(peer.channel->bytesSent());
-    t.bytes_received += double(peer.channel->bytesReceived());
-    t.seconds_waiting += peer.channel->secondsWaiting();
+    const LinkTraffic link = peer.link->traffic();
+    t.bytes_sent += link.bytes_sent;
+    t.bytes_received += link.bytes_received;
+    t.seconds_waiting += link.seconds_waiting;
   }
   return t;
 }
@@ -554,18 +527,7 @@ void Coupler::progress(const StepDecision& decision, bool final) {
 }
 
 void Coupler::abortAll(const std::string& reason, const std::string& output_tag) noexcept {
-  auto tell = [&](Peer& peer) {
-    if (!peer.channel) return;
-    try {
-      wire::Envelope abort;
-      abort.mutable_abort()->set_reason(reason);
-      abort.mutable_abort()->set_output_tag(output_tag);
-      peer.channel->send(abort, increment_);
-    } catch (...) {
-    }
-  };
-  for (auto& peer : peers_) tell(peer);
-  for (auto& [role, peer] : admitted_) tell(peer);  // admitted while others were still missing
+  for (auto& peer : peers_) peer.link->abort(increment_, reason, output_tag);
   if (output_tag.empty() || peers_.empty()) return;
   try {
     paraview_->add(paraviewTime(), peerRoles(), output_tag);
@@ -573,54 +535,44 @@ void Coupler::abortAll(const std::string& reason, const std::string& output_tag)
   }
 }
 
-void Coupler::writeRecord(bool completed, const std::string& end_reason) const {
-  record::RunRecord r;
-  r.set_scene(scene_.name);
-  r.set_scene_file(scene_.source_file);
-  r.set_scene_text(sceneText(scene_.source_file));
-  r.set_run_id(options_.run_id);
-  r.set_software_version(kSoftwareVersion);
-  r.set_protocol_version(kProtocolVersion);
-  for (const auto& [k, v] : options_.command_line) (*r.mutable_options())[k] = v;
-  r.set_endpoint(options_.endpoint);
-  r.set_increments(increment_);
-  r.set_end_reason(end_reason);
-  r.set_completed(completed);
-  for (const auto& [k, v] : controlling_counts_) (*r.mutable_controlling_limits())[k] = v;
-  for (const auto& [k, v] : merged_) (*r.mutable_final_summary())[k] = v;
-  auto& coupler = *r.add_processes();
-  coupler.set_role("coupler");
-  coupler.set_software(std::string("flexdie-coupler ") + kSoftwareVersion);
-  coupler.set_wall_time_s(since(start_));
-  (*coupler.mutable_phases_s())["interface_solve"] = interface_solve_s_;
+RunRecord Coupler::record(bool completed, const std::string& end_reason) const {
+  RunRecord r;
+  r.scene = scene_.name;
+  r.scene_file = scene_.source_file;
+  r.run_id = options_.run_id;
+  r.options = options_.command_line;
+  r.endpoint = options_.endpoint;
+  r.increments = increment_;
+  r.end_reason = end_reason;
+  r.completed = completed;
+  r.controlling_limits = controlling_counts_;
+  r.final_summary = merged_;
+  const LinkTraffic totals = trafficTotals();
+  ProcessRecord coupler;
+  coupler.role = "coupler";
+  coupler.software = std::string("flexdie-coupler ") + kSoftwareVersion;
+  coupler.wall_time_s = since(start_);
+  coupler.phases_s["interface_solve"] = interface_solve_s_;
   // The whole equilibrium iteration as the coupler saw it (its solves, and waiting for the
-  // participants, whose own part is their phase "equilibrium"; since protocol version 3 it
-  // includes their condensation of the next increment, which rides on the last correction).
-  (*coupler.mutable_phases_s())["equilibrium"] = equilibrium_s_;
+  // participants, whose own part is their phase "equilibrium"; it includes their condensation
+  // of the next increment, which rides on the last correction).
+  coupler.phases_s["equilibrium"] = equilibrium_s_;
+  coupler.phases_s["transport"] = totals.seconds_waiting;
+  coupler.bytes_sent = static_cast<std::uint64_t>(totals.bytes_sent);
+  coupler.bytes_received = static_cast<std::uint64_t>(totals.bytes_received);
+  r.processes.push_back(std::move(coupler));
   for (const auto& peer : peers_) {
-    auto& p = *r.add_processes();
-    p.set_role(peer.role);
-    p.set_software(peer.software);
-    double total = 0;
-    for (const auto& [k, v] : peer.phases) {
-      (*p.mutable_phases_s())[k] = v;
-      total += v;
-    }
-    p.set_wall_time_s(total);
-    p.set_bytes_sent(peer.channel->bytesReceived());
-    p.set_bytes_received(peer.channel->bytesSent());
+    ProcessRecord p;
+    p.role = peer.link->role();
+    p.software = peer.link->software();
+    p.phases_s = peer.phases;
+    for (const auto& [phase, seconds] : peer.phases) p.wall_time_s += seconds;
+    const LinkTraffic traffic = peer.link->traffic();
+    p.bytes_sent = static_cast<std::uint64_t>(traffic.bytes_received);
+    p.bytes_received = static_cast<std::uint64_t>(traffic.bytes_sent);
+    r.processes.push_back(std::move(p));
   }
-  const ChannelTotals totals = channelTotals();
-  (*coupler.mutable_phases_s())["transport"] = totals.seconds_waiting;
-  coupler.set_bytes_sent(static_cast<std::uint64_t>(totals.bytes_sent));
-  coupler.set_bytes_received(static_cast<std::uint64_t>(totals.bytes_received));
-  std::string json;
-  google::protobuf::util::JsonPrintOptions print;
-  print.add_whitespace = true;
-  print.always_print_primitive_fields = true;
-  print.preserve_proto_field_names = true;
-  (void)google::protobuf::util::MessageToJsonString(r, &json, print);
-  std::ofstream(options_.output_folder + "/run.json") << json;
+  return r;
 }
 
 }  // namespace flexdie

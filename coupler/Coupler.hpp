@@ -2,9 +2,11 @@
 //   BeginIncrement -> Condensed (S_i, g_i, geometry) -> interface solve -> InterfaceIncrement
 //   -> Limits -> r_min = min(1, limits, r_out) -> Commit -> Committed -> history row,
 // until the scene's end condition. From the second increment on, the Condensed comes with the
-// last increment's Committed (protocol version 3: the Commit, last CorrectionIncrement or Settle
-// carries the next trial load), so an increment costs two round trips, not three. Transport-agnostic: it talks to Channels, so the same class
-// runs three processes (ZeroMQ ipc/tcp), threads of one process (inproc), or anything else.
+// last increment's Committed (the Commit, last CorrectionIncrement or Settle carries the next
+// trial load), so an increment costs two round trips, not three. The loop drives each
+// participant through a ParticipantLink (base/ParticipantLink.hpp), posting to every one before
+// it collects from any: a RemoteParticipant over a channel (three processes over ZeroMQ, threads
+// of one process) or a LocalParticipant object of this process alike. No wire format here.
 #pragma once
 
 #include <Eigen/Dense>
@@ -12,19 +14,22 @@
 #include <csignal>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
-#include "base/CoupledParticipant.hpp"
+#include "base/ParticipantLink.hpp"
+#include "base/RunRecord.hpp"
 #include "base/SceneParameters.hpp"
 #include "coupler/RMinimumControl.hpp"
-#include "protocol/Channel.hpp"
 
 namespace flexdie {
 
 class HistoryWriter;
 class InterfaceForceCorrection;
+class InterfaceSolveObserver;
 class InterfaceSystem;
+struct ContactContribution;
 struct InterfaceSolution;
 class NodeToSegmentContact;
 class ParaViewCollection;
@@ -42,22 +47,19 @@ class Coupler {
   Coupler(SceneParameters scene, CouplerOptions options);
   ~Coupler();
 
-  // Receives one participant's Hello on its channel, checks role and run id, answers Welcome at
-  // once (or Abort, and throws). The run starts when every role of the scene is admitted.
-  void admit(std::unique_ptr<Channel> channel);
-  bool allAdmitted() const { return missingRoles().empty(); }
-  std::vector<std::string> missingRoles() const;
-  // admit() for each channel, then checks that every role arrived.
-  void handshake(std::vector<std::unique_ptr<Channel>> channels);
+  // One participant per role of the scene, in any order (kept in the scene's); UserError when a
+  // role is missing, repeated or not the scene's.
+  void setParticipants(std::vector<std::unique_ptr<ParticipantLink>> participants);
+  // Shown every interface solve (null: none); it must outlive run().
+  void setObserver(InterfaceSolveObserver* observer) { observer_ = observer; }
   // Runs increments to the end condition; returns the number of committed increments.
   long run();
-  // Best effort: tell every participant the run stops, with why.
   // Tells every participant the run stops. A non-empty output_tag (a numerical stop: the
   // participants are alive and hold their last committed state) asks each to write that state
   // under the tag first, and enters it in the ParaView collection.
   void abortAll(const std::string& reason, const std::string& output_tag = "") noexcept;
-  // Writes run.json (also after a failure, with completed = false).
-  void writeRecord(bool completed, const std::string& end_reason) const;
+  // What run.json says (also after a failure, with completed = false; protocol/RunRecordWriter).
+  RunRecord record(bool completed, const std::string& end_reason) const;
 
   long increment() const { return increment_; }
   // Asks the loop to stop after the current increment (from a signal handler: async-safe).
@@ -66,14 +68,14 @@ class Coupler {
 
  private:
   struct Peer {
-    std::string role;
-    std::unique_ptr<Channel> channel;
-    std::map<std::string, double> summary;
-    std::map<std::string, double> phases;
-    std::string software;
+    std::unique_ptr<ParticipantLink> link;
+    std::map<std::string, double> phases;  // seconds per phase, summed (run.json)
   };
-  wire::Envelope expect(Peer& peer, int body, const char* what);
-  void step(RMinimumControl& control, bool& ends);
+  // The interface part of the residual-force correction added to the blocks' g.
+  struct InterfaceMismatch {
+    std::vector<Eigen::VectorXd> own_g;  // each participant's own g (empty without contact)
+    std::vector<Eigen::VectorXd> added;  // delta_i / r_est added to it
+  };
   struct EquilibriumIteration {
     double residual_before = 0;  // the largest residual norm of the committed trial step
     int accepted = 0;            // corrections kept
@@ -81,35 +83,64 @@ class Coupler {
     std::string diverged;        // a participant could not apply the last one: why
     double seconds = 0;
   };
+
+  void step(RMinimumControl& control, bool& ends);
+  // This increment's Condensed of every participant: those that came with the last Committed,
+  // or asked for now (BeginIncrement).
+  std::vector<CondensedSystem> condensedSystems();
+  // The trial's interface solve, with the contact states due at r = 0 switched and solved again
+  // until they settle; `used`: the ties' and contact's contribution of the solve returned.
+  InterfaceSolution solveTrial(const InterfaceSystem& system, const ContactContribution& ties,
+                               ContactContribution& used);
+  // InterfaceIncrement to every participant, then their Limits into `limits` and `increments`.
+  void recoverTrial(const InterfaceSolution& solution, std::vector<LimitCandidate>& limits,
+                    std::map<std::string, double>& increments);
+  void postCommit(const InterfaceSystem& system, const StepDecision& decision, bool iterate,
+                  const std::optional<IncrementLoad>& next);
+  // The participants' committed summaries into merged_ (and their times into the phases).
+  void mergeSummaries(const std::vector<CommittedAnswer>& committed);
+  // The coupler's own columns of the increment's history row, and the row.
+  void recordIncrement(const StepDecision& decision, const EquilibriumIteration* iteration,
+                       double increment_seconds, double solve_seconds,
+                       const InterfaceSystem& system, const InterfaceSolution& solution);
+  // The next increment's Condensed of every participant into ahead_; a participant that could
+  // not condense it stops the run here, after the history row.
+  void takeNextCondensed(std::vector<CommittedAnswer>& committed);
+
   // `next` (the run goes on): the last CorrectionIncrement or the Settle carries the next
   // increment's load. Fills `committed` when the last Corrections carried the Committed and no
   // Settle was sent; else the Committed answers follow.
   EquilibriumIteration iterateEquilibrium(const InterfaceSystem& system,
                                           const std::vector<std::string>& output_tags,
-                                          const wire::BeginIncrement* next,
-                                          std::vector<wire::Committed>& committed);
+                                          const std::optional<IncrementLoad>& next,
+                                          std::vector<CommittedAnswer>& committed);
   // `committed`: the Corrections must carry the Committed (answering a CorrectionIncrement
   // with next); they are appended there.
-  double receiveCorrections(std::vector<CondensedSystem>& blocks, std::string& diverged,
-                            std::vector<wire::Committed>* committed);
+  double collectCorrections(std::vector<CondensedSystem>& blocks, std::string& diverged,
+                            std::vector<CommittedAnswer>* committed);
+  // The correction's interface solve, committed into the contact and the given forces.
+  InterfaceSolution solveCorrection(const InterfaceSystem& correction,
+                                    const std::vector<Eigen::VectorXd>& own_g,
+                                    ContactContribution& used);
   // `last`: no correction follows; the participants answer with their residual norm only (and,
   // when `next` is given, with the Committed and the next increment's Condensed).
-  // `own_g`: the participants' own g_c (without the interface mismatch), for their given forces.
-  void sendCorrection(const InterfaceSystem& correction, const std::vector<Eigen::VectorXd>& own_g,
-                      bool last, const wire::BeginIncrement* next);
+  void postCorrections(const InterfaceSystem& correction, const InterfaceSolution& solution,
+                       bool last, const std::optional<IncrementLoad>& next);
+  void postSettle(const InterfaceSystem& system, bool revert,
+                  const std::vector<std::string>& output_tags,
+                  const std::optional<IncrementLoad>& next);
   // The interface part of the residual-force correction (InterfaceForceCorrection): adds each
-  // participant's mismatch delta_i / r_est to its g; returns the participants' own g (empty
-  // without contact). `record`: keep |delta_i| / |G_i^T f_c,i| for the history.
-  std::vector<Eigen::VectorXd> addInterfaceMismatch(std::vector<CondensedSystem>& blocks,
-                                                    double r_est, bool record);
+  // participant's mismatch delta_i / r_est to its g. `record`: keep |delta_i| / |G_i^T f_c,i|
+  // for the history.
+  InterfaceMismatch addInterfaceMismatch(std::vector<CondensedSystem>& blocks, double r_est,
+                                         bool record);
   // F_i += r (S_i x_i - own g_i) for every participant (nothing without contact).
   void addGivenForces(const InterfaceSystem& system, const InterfaceSolution& solution,
                       const std::vector<Eigen::VectorXd>& own_g, double r);
   // The contact's total forces of every participant into the InterfaceForceCorrection.
   void takeContactForces(const InterfaceSystem& system);
-  // The trial load of every increment, with the residual step fraction of the last committed
-  // r_min.
-  wire::BeginIncrement trialLoad() const;
+  // The trial load of `increment`, with the residual step fraction of the last committed r_min.
+  IncrementLoad trialLoad(long increment) const;
   std::vector<std::string> peerRoles() const;  // in peers_ order
   // The contact's total forces on a participant's points (empty without contact).
   Eigen::VectorXd contactForcesOf(const InterfaceSystem& system, std::size_t participant) const;
@@ -118,18 +149,15 @@ class Coupler {
   std::string likelyCause() const;     // a cause for an r_min breakdown, if the state shows one
   std::string committedState() const;  // h, stroke, die J and pressure, residual, penetration
   double paraviewTime() const;
-  // The coupler's traffic over all its channels so far (run.json, and per increment).
-  struct ChannelTotals {
-    double bytes_sent = 0, bytes_received = 0, seconds_waiting = 0;
-  };
-  ChannelTotals channelTotals() const;
+  // The coupler's traffic over all its links so far (run.json, and per increment).
+  LinkTraffic trafficTotals() const;
   void checkPenetration() const;       // NumericalBreakdown beyond max_penetration_fraction t0
 
   SceneParameters scene_;
   CouplerOptions options_;
-  std::vector<Peer> peers_;       // in the scene's participant order once all are admitted
+  std::vector<Peer> peers_;       // in the scene's participant order
   std::vector<CondensedSystem> ahead_;  // the next increment's, sent with the Committed
-  std::map<std::string, Peer> admitted_;
+  InterfaceSolveObserver* observer_ = nullptr;
   std::unique_ptr<HistoryWriter> history_;
   std::unique_ptr<NodeToSegmentContact> contact_;
   std::unique_ptr<InterfaceForceCorrection> interface_forces_;  // with contact only
@@ -140,8 +168,8 @@ class Coupler {
   std::map<std::string, long> controlling_counts_;
   double interface_solve_s_ = 0;
   double equilibrium_s_ = 0;   // iterateEquilibrium, wall time
-  double bytes_moved_ = 0;     // bytes sent + received over all channels so far
-  double seconds_waited_ = 0;  // time spent waiting for messages so far [s]
+  double bytes_moved_ = 0;     // bytes sent + received over all links so far
+  double seconds_waited_ = 0;  // time spent waiting for answers so far [s]
   double last_progress_s_ = -1e9;  // when the last progress line was printed (not a terminal)
   long increment_ = 0;
   // Equilibrium iteration back-off (Coupler::step).

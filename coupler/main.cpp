@@ -16,7 +16,9 @@
 #include "base/ProcessMemory.hpp"
 #include "coupler/Coupler.hpp"
 #include "coupler/ProcessLauncher.hpp"
+#include "protocol/ParticipantAdmission.hpp"
 #include "protocol/ParticipantProcess.hpp"
+#include "protocol/RunRecordWriter.hpp"
 #include "protocol/SceneLoader.hpp"
 #include "protocol/ZmqChannel.hpp"
 
@@ -89,9 +91,11 @@ int main(int argc, char** argv) {
   // Declared outside the try block: a failure must still be able to send Abort through the hub
   // to the surviving participants before the socket closes.
   std::unique_ptr<ZmqRouterHub> hub;
+  std::unique_ptr<ParticipantAdmission> admission;
   std::unique_ptr<Coupler> coupler;
   ProcessLauncher launcher;
   std::string report_folder;  // set when the scene asks for plots
+  std::string run_folder;     // the output folder, once known (run.json)
   std::signal(SIGINT, Coupler::requestStop);   // Ctrl-C or kill: stop cleanly, keep the output
   std::signal(SIGTERM, Coupler::requestStop);
   retainFreedMemory();
@@ -101,6 +105,7 @@ int main(int argc, char** argv) {
     const std::string folder =
         fs::absolute(options.count("output") ? options.at("output") : scene.output.folder);
     fs::create_directories(folder);
+    run_folder = folder;
     if (scene.output.plots) report_folder = folder;
     const std::string bin = fs::canonical("/proc/self/exe").parent_path();
     const double handshake_timeout = options.count("handshake-timeout")
@@ -112,6 +117,7 @@ int main(int argc, char** argv) {
     CouplerOptions coupler_options{options.count("run-id") ? options.at("run-id") : scene.name,
                                    folder, hub->endpoint(), options.count("progress") > 0, options};
     coupler = std::make_unique<Coupler>(scene, coupler_options);
+    admission = std::make_unique<ParticipantAdmission>(scene, coupler_options.run_id, folder);
 
     if (options.count("launch")) {
       setenv("PYTHONPATH", (fs::path(bin).parent_path() / "python").c_str(), 1);
@@ -130,23 +136,24 @@ int main(int argc, char** argv) {
 
     // Admit every participant as it connects (checking launched children meanwhile).
     const auto start = std::chrono::steady_clock::now();
-    while (!coupler->allAdmitted()) {
+    while (!admission->complete()) {
       for (const auto& p : scene.participants)
         if (const std::string why = launcher.failureOf(p.role); !why.empty())
           throw UserError("participant '" + p.role + "' stopped before connecting: " + why);
-      if (auto channel = hub->accept(0.2)) coupler->admit(std::move(channel));
+      if (auto channel = hub->accept(0.2)) admission->admit(std::move(channel));
       const double waited =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      if (!coupler->allAdmitted() && waited > handshake_timeout) {
+      if (!admission->complete() && waited > handshake_timeout) {
         std::string roles;
-        for (const auto& role : coupler->missingRoles()) roles += " " + role;
+        for (const auto& role : admission->missingRoles()) roles += " " + role;
         throw UserError("timed out after " + std::to_string(handshake_timeout) +
                         " s waiting for the participants (" + roles + " ) to connect to " +
                         hub->endpoint() + "; start them with --connect " + hub->endpoint());
       }
     }
+    coupler->setParticipants(admission->participants());
     const long increments = coupler->run();
-    coupler->writeRecord(true, "end condition reached");
+    writeRunRecord(coupler->record(true, "end condition reached"), folder + "/run.json");
     for (const auto& failure : launcher.waitAll(10.0))
       throw UserError("after the run, participant " + failure);
     if (!report_folder.empty()) writeReport(report_folder);
@@ -159,12 +166,13 @@ int main(int argc, char** argv) {
     if (coupler && coupler->increment() > 0)
       message = "at increment " + std::to_string(coupler->increment()) + ": " + message;
     std::cerr << "\nflexdie-coupler: error " << message << std::endl;
+    if (admission) admission->abortAll(e.what());  // admitted while others were still missing
     if (coupler) {
       // A numerical stop leaves the participants alive with their last committed state: they
       // write it (tag "stop") before they exit. The receiver names the increment itself.
       coupler->abortAll(e.what(),
                         dynamic_cast<const NumericalBreakdown*>(&e) ? "stop" : "");
-      coupler->writeRecord(false, message);
+      writeRunRecord(coupler->record(false, message), run_folder + "/run.json");
     }
     launcher.waitAll(3.0);
     launcher.terminateAll(2.0);

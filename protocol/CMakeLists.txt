@@ -1,13 +1,17 @@
 # flexdie_protocol: the shared base of every process that talks: channels (ZeroMQ, in-memory),
-# message checks and conversions, the participant client, the scene loader. The only library
-# that includes ZeroMQ or protobuf headers.
+# message checks and conversions, the participant client, the coupler's remote participants and
+# their handshake, the scene loader and run.json. The only library that includes ZeroMQ or
+# protobuf headers.
 add_library(flexdie_protocol
   Channel.cpp
   InprocChannel.cpp
   MessageCheck.cpp
   MessageConversion.cpp
+  ParticipantAdmission.cpp
   ParticipantClient.cpp
   ParticipantProcess.cpp
+  RemoteParticipant.cpp
+  RunRecordWriter.cpp
   SceneLoader.cpp
   WireConversion.cpp
   ZmqChannel.cpp

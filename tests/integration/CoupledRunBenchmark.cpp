@@ -1,7 +1,8 @@
 // Benchmark (not a test): the cost of the three processes and ZeroMQ against the same coupled run
 // in one process. Both run the scene given by FLEXDIE_BENCH_SCENE (default: coarse scene A,
-// tests/integration/scenes/coarse_scene_a.textproto) to its end: in-process with in-memory
-// channels, in-process with ZeroMQ inproc:// and with ZeroMQ ipc://, and flexdie-coupler
+// tests/integration/scenes/coarse_scene_a.textproto) to its end: in-process with local
+// participants (no channel, no wire format), with in-memory channels, with ZeroMQ inproc:// and
+// with ZeroMQ ipc://, and flexdie-coupler
 // --launch (three processes over ipc://). Each iteration is a whole run: 3, or
 // FLEXDIE_BENCH_ITERATIONS (1 lets a script alternate single runs, the fairest comparison on a
 // machine whose speed drifts). `./flexdie bench` reads the JSON output.
@@ -46,6 +47,7 @@ void inProcess(benchmark::State& state, flexdie::InProcessTransport transport) {
   state.counters["increments"] = double(increments);
 }
 
+void BM_InProcessDirect(benchmark::State& state) { inProcess(state, flexdie::InProcessTransport::Direct); }
 void BM_InProcessMemory(benchmark::State& state) { inProcess(state, flexdie::InProcessTransport::Memory); }
 void BM_InProcessZmqInproc(benchmark::State& state) {
   inProcess(state, flexdie::InProcessTransport::ZmqInproc);
@@ -71,6 +73,7 @@ int iterations() {
 
 }  // namespace
 
+BENCHMARK(BM_InProcessDirect)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(iterations());
 BENCHMARK(BM_InProcessMemory)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(iterations());
 BENCHMARK(BM_InProcessZmqInproc)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(iterations());
 BENCHMARK(BM_InProcessZmqIpc)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);

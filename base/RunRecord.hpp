@@ -1,0 +1,36 @@
+// What a run did and what it cost, as the coupler accounts for it: the contents of run.json,
+// which protocol/RunRecordWriter writes (schema proto/run_record.proto).
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace flexdie {
+
+struct ProcessRecord {
+  std::string role;      // "coupler", "sheet", "die", ...
+  std::string software;
+  double wall_time_s = 0;  // coupler: whole run; participant: sum of its phases
+  // Seconds per phase, summed over the run (proto/run_record.proto names them).
+  std::map<std::string, double> phases_s;
+  std::uint64_t bytes_sent = 0;
+  std::uint64_t bytes_received = 0;
+};
+
+struct RunRecord {
+  std::string scene;
+  std::string scene_file;  // its text is echoed into the record
+  std::string run_id;
+  std::map<std::string, std::string> options;  // the coupler's command line
+  std::string endpoint;
+  long increments = 0;
+  std::string end_reason;
+  bool completed = false;
+  std::map<std::string, long> controlling_limits;  // kind -> increments it controlled
+  std::vector<ProcessRecord> processes;            // the coupler first
+  std::map<std::string, double> final_summary;
+};
+
+}  // namespace flexdie

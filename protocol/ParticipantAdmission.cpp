@@ -1,0 +1,77 @@
+#include "protocol/ParticipantAdmission.hpp"
+
+#include <algorithm>
+
+#include "base/Error.hpp"
+#include "protocol/RemoteParticipant.hpp"
+
+namespace flexdie {
+
+ParticipantAdmission::ParticipantAdmission(const SceneParameters& scene, std::string run_id,
+                                           std::string output_folder)
+    : scene_name_(scene.name),
+      handshake_timeout_s_(scene.numerics.handshake_timeout_s),
+      reply_timeout_s_(scene.numerics.reply_timeout_s),
+      run_id_(std::move(run_id)),
+      output_folder_(std::move(output_folder)) {
+  for (const auto& p : scene.participants) roles_.push_back(p.role);
+}
+
+std::string ParticipantAdmission::refusal(const wire::Hello& hello) const {
+  const auto missing = missingRoles();
+  if (std::find(missing.begin(), missing.end(), hello.role()) == missing.end())
+    return admitted_.count(hello.role())
+               ? "role '" + hello.role() + "' connected twice"
+               : "role '" + hello.role() + "' is not a participant of scene '" + scene_name_ + "'";
+  if (hello.run_id() != run_id_)
+    return "run id '" + hello.run_id() + "' differs from the coupler's '" + run_id_ + "'";
+  return {};
+}
+
+void ParticipantAdmission::admit(std::unique_ptr<Channel> channel) {
+  const wire::Envelope e = channel->receive(handshake_timeout_s_);
+  if (!e.has_hello()) throw UserError("'" + channel->peer() + "' did not start with Hello");
+  const auto& hello = e.hello();
+  if (const std::string refused = refusal(hello); !refused.empty()) {
+    wire::Envelope abort;
+    abort.mutable_abort()->set_reason(refused);
+    channel->send(abort, 0);
+    throw UserError("handshake refused: " + refused);
+  }
+  channel->setPeerShape({hello.interface_dofs(),
+                         static_cast<unsigned>(hello.geometry().points_size() / 2), true});
+  wire::Envelope welcome;
+  welcome.mutable_welcome()->set_run_id(run_id_);
+  welcome.mutable_welcome()->set_output_folder(output_folder_);
+  channel->send(welcome, 0);
+  admitted_[hello.role()] = std::make_unique<RemoteParticipant>(
+      std::move(channel), hello.role(), hello.software(), reply_timeout_s_);
+}
+
+void ParticipantAdmission::admitAll(std::vector<std::unique_ptr<Channel>> channels) {
+  for (auto& channel : channels) admit(std::move(channel));
+  if (!complete()) throw UserError("participant '" + missingRoles().front() + "' never said Hello");
+}
+
+std::vector<std::string> ParticipantAdmission::missingRoles() const {
+  std::vector<std::string> missing;
+  if (handed_out_) return missing;
+  for (const auto& role : roles_)
+    if (!admitted_.count(role)) missing.push_back(role);
+  return missing;
+}
+
+std::vector<std::unique_ptr<ParticipantLink>> ParticipantAdmission::participants() {
+  FLEXDIE_ASSERT(complete(), "participants() before every role was admitted");
+  std::vector<std::unique_ptr<ParticipantLink>> links;
+  for (const auto& role : roles_) links.push_back(std::move(admitted_.at(role)));
+  admitted_.clear();
+  handed_out_ = true;
+  return links;
+}
+
+void ParticipantAdmission::abortAll(const std::string& reason) noexcept {
+  for (auto& [role, participant] : admitted_) participant->abort(0, reason, "");
+}
+
+}  // namespace flexdie

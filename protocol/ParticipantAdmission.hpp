@@ -1,0 +1,48 @@
+// The handshake (docs/protocol.md, "Sequence"): each participant's first message on its channel
+// is Hello; the coupler checks its role (one of the scene's, not connected yet) and run id and
+// answers at once with Welcome (run id, output folder), or with Abort naming the refusal, and
+// throws. An admitted participant becomes a RemoteParticipant, its channel sized by its Hello
+// (n interface DOFs, m points). The run starts when every role of the scene is admitted.
+#pragma once
+
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "base/ParticipantLink.hpp"
+#include "base/SceneParameters.hpp"
+#include "protocol/Channel.hpp"
+
+namespace flexdie {
+
+class ParticipantAdmission {
+ public:
+  ParticipantAdmission(const SceneParameters& scene, std::string run_id,
+                       std::string output_folder);
+
+  // Receives one participant's Hello (waiting up to numerics.handshake_timeout_s) and answers.
+  void admit(std::unique_ptr<Channel> channel);
+  // admit() for each channel, then checks that every role arrived.
+  void admitAll(std::vector<std::unique_ptr<Channel>> channels);
+  bool complete() const { return missingRoles().empty(); }
+  std::vector<std::string> missingRoles() const;  // in the scene's order
+  // The admitted participants in the scene's order, once complete(); they leave the admission.
+  std::vector<std::unique_ptr<ParticipantLink>> participants();
+  // Tells every participant admitted and not yet handed out that the run stops (best effort).
+  void abortAll(const std::string& reason) noexcept;
+
+ private:
+  std::string refusal(const wire::Hello& hello) const;
+
+  std::vector<std::string> roles_;  // the scene's, in its order
+  std::string scene_name_;
+  double handshake_timeout_s_;
+  double reply_timeout_s_;
+  std::string run_id_;
+  std::string output_folder_;
+  std::map<std::string, std::unique_ptr<ParticipantLink>> admitted_;
+  bool handed_out_ = false;
+};
+
+}  // namespace flexdie
