@@ -1,4 +1,12 @@
-add_executable(test_coupler InterfaceSystemTest.cpp NodeToSegmentContactTest.cpp ProcessLauncherTest.cpp
+add_executable(test_coupler InterfaceSystemTest.cpp LocalParticipantTest.cpp
+                            NodeToSegmentContactTest.cpp ProcessLauncherTest.cpp
                             RMinimumControlTest.cpp)
-target_link_libraries(test_coupler PRIVATE flexdie_coupler GTest::gtest_main)
+target_compile_definitions(test_coupler PRIVATE FLEXDIE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(test_coupler PRIVATE flexdie_coupler flexdie_fixtures GTest::gtest_main)
 gtest_discover_tests(test_coupler)
+
+# The coupling scheme does not see the wire format: no file of coupler/ includes a generated
+# protobuf header or names a wire:: type (flexdie_coupling cannot, it has no protobuf on its
+# include path; this covers main.cpp and InProcessRun.cpp too).
+add_test(NAME coupler.no_wire_format
+         COMMAND /bin/sh -c "! grep -nE '[.]pb[.]h|wire::|google/protobuf' ${PROJECT_SOURCE_DIR}/coupler/*")

@@ -1,12 +1,15 @@
-// Identities of a coupled forming run with contact:
-// (2) partitioned = monolithic in every increment, (3) the same for the equilibrium correction
-// (both below, at their tests), and
-// (1) Partitioned three-process run = in-process run, for a coupled forming scene with contact
-// (coarse scene A, tests/integration/scenes/coarse_scene_a.textproto, to h = 8): the same sheet
-// and die classes in threads joined by in-memory channels, against flexdie-coupler --launch with
-// flexdie-sheet and flexdie-die as processes over ZeroMQ. The arithmetic is the same, so every
-// committed increment (r_min, stroke, h, piston force, pole thickness) must agree to round-off of
-// the wire format (doubles are sent bit-exact; history.csv keeps 12 digits): asserted 1e-8.
+// Identities of a coupled forming run with contact (coarse scene A,
+// tests/integration/scenes/coarse_scene_a.textproto, to h = 8), on the same sheet and die
+// classes:
+// (1) the three-process run (flexdie-coupler --launch, flexdie-sheet and flexdie-die over
+//     ZeroMQ) = the in-process run over in-memory channels, every committed increment (r_min,
+//     stroke, h, piston force, pole thickness) to 1e-8 (doubles travel bit-exact; history.csv
+//     keeps 12 digits); and = the in-process run with local participants (no channel, no wire
+//     format) in every non-timing column of history.csv, as printed;
+// (2) partitioned = monolithic in every increment, (3) the same for the equilibrium correction:
+//     the coupler's real loop (Coupler, driving the test's sheet and die as LocalParticipants)
+//     shows each interface solve (InterfaceSolveObserver), which is solved again monolithically
+//     from the same participant objects (both at their tests).
 #include <gtest/gtest.h>
 
 #include <unistd.h>
@@ -18,13 +21,10 @@
 #include <fstream>
 #include <sstream>
 
-#include "base/ResidualForceCorrection.hpp"
 #include "base/SparseSolver.hpp"
 #include "coupler/InProcessRun.hpp"
-#include "coupler/InterfaceForceCorrection.hpp"
+#include "coupler/InterfaceSolveObserver.hpp"
 #include "coupler/InterfaceSystem.hpp"
-#include "coupler/NodeToSegmentContact.hpp"
-#include "coupler/RMinimumControl.hpp"
 #include "die_efgm/DieModel.hpp"
 #include "protocol/SceneLoader.hpp"
 #include "sheet_fem/SheetModel.hpp"
@@ -32,67 +32,117 @@
 namespace flexdie {
 namespace {
 
+namespace fs = std::filesystem;
+
 const std::string kScene =
     std::string(FLEXDIE_SOURCE_DIR) + "/tests/integration/scenes/coarse_scene_a.textproto";
 
-std::vector<std::vector<double>> history(const std::filesystem::path& path,
-                                         const std::vector<std::string>& columns) {
-  std::ifstream in(path);
-  std::string header, line, cell;
-  std::getline(in, header);
-  std::vector<std::string> names;
-  for (std::stringstream h(header); std::getline(h, cell, ',');) names.push_back(cell);
-  std::vector<std::vector<double>> rows;
-  while (std::getline(in, line)) {
-    std::vector<std::string> cells;
-    for (std::stringstream row(line); std::getline(row, cell, ',');) cells.push_back(cell);
-    std::vector<double> values;
-    for (const auto& c : columns) {
-      const auto it = std::find(names.begin(), names.end(), c);
-      EXPECT_NE(it, names.end()) << c;
-      values.push_back(std::stod(cells.at(std::size_t(it - names.begin()))));
-    }
-    rows.push_back(values);
-  }
-  return rows;
+fs::path scratch(const std::string& name) {
+  return fs::temp_directory_path() / ("flexdie_identity_" + std::to_string(::getpid())) / name;
 }
 
-TEST(CoupledRunIdentity, ThreeProcessesEqualTheInProcessRunOnCoarseSceneA) {
-  const auto base = std::filesystem::temp_directory_path() /
-                    ("flexdie_identity_" + std::to_string(::getpid()));
+// history.csv as printed: the header's names and each row's cells.
+struct History {
+  std::vector<std::string> names;
+  std::vector<std::vector<std::string>> rows;
+
+  std::size_t column(const std::string& name) const {
+    const auto it = std::find(names.begin(), names.end(), name);
+    EXPECT_NE(it, names.end()) << name;
+    return std::size_t(it - names.begin());
+  }
+  double value(std::size_t row, const std::string& name) const {
+    return std::stod(rows.at(row).at(column(name)));
+  }
+};
+
+History readHistory(const fs::path& path) {
+  std::ifstream in(path);
+  EXPECT_TRUE(in.good()) << "missing " << path;
+  History h;
+  std::string line, cell;
+  std::getline(in, line);
+  for (std::stringstream header(line); std::getline(header, cell, ',');) h.names.push_back(cell);
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::stringstream row(line);
+    for (std::size_t c = 0; c < h.names.size(); ++c) {
+      if (!std::getline(row, cell, ',')) cell.clear();
+      cells.push_back(cell);
+    }
+    h.rows.push_back(cells);
+  }
+  return h;
+}
+
+// flexdie-coupler --launch on the scene, into `folder`; returns its wall time [s].
+double runThreeProcesses(const fs::path& folder) {
+  const auto start = std::chrono::steady_clock::now();
+  const std::string command = std::string(FLEXDIE_BINARY_DIR) + "/bin/flexdie-coupler --scene " +
+                              kScene + " --launch --output " + folder.string() + " > " +
+                              folder.string() + ".log 2>&1";
+  EXPECT_EQ(std::system(command.c_str()), 0) << "see " << folder.string() << ".log";
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+// The in-process run of the scene's sheet and die; returns its wall time [s].
+double runInOneProcess(InProcessTransport transport, const fs::path& folder, long& increments) {
   const SceneParameters scene = loadScene(kScene);
   SheetModel sheet(scene);
   DieModel die(scene);
-  const auto t0 = std::chrono::steady_clock::now();
-  const long increments = runInProcess(scene, {{"sheet", &sheet}, {"die", &die}},
-                                       InProcessTransport::Memory, (base / "inprocess").string());
-  const auto t1 = std::chrono::steady_clock::now();
-  const std::string command = std::string(FLEXDIE_BINARY_DIR) + "/bin/flexdie-coupler --scene " +
-                              kScene + " --launch --output " + (base / "processes").string() +
-                              " > " + (base / "processes.log").string() + " 2>&1";
-  ASSERT_EQ(std::system(command.c_str()), 0) << "see " << (base / "processes.log");
-  const auto t2 = std::chrono::steady_clock::now();
+  const auto start = std::chrono::steady_clock::now();
+  increments = runInProcess(scene, {{"sheet", &sheet}, {"die", &die}}, transport, folder.string());
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+TEST(CoupledRunIdentity, ThreeProcessesEqualTheInProcessRunOnCoarseSceneA) {
+  long increments = 0;
+  const double in_process =
+      runInOneProcess(InProcessTransport::Memory, scratch("inprocess"), increments);
+  const double processes = runThreeProcesses(scratch("processes"));
   // Reported, not asserted (timings are benchmarks): the cost of the processes and ZeroMQ.
-  const double in_process = std::chrono::duration<double>(t1 - t0).count(),
-               processes = std::chrono::duration<double>(t2 - t1).count();
   std::printf("  wall time: in-process %.2f s, three processes %.2f s (%+.0f %%)\n", in_process,
               processes, 100 * (processes / in_process - 1));
   const std::vector<std::string> columns = {"r_min", "stroke", "h", "piston_force",
                                             "pole_thickness"};
-  const auto a = history(base / "inprocess" / "history.csv", columns);
-  const auto b = history(base / "processes" / "history.csv", columns);
-  ASSERT_EQ(long(a.size()), increments);
-  ASSERT_EQ(a.size(), b.size());
+  const History a = readHistory(scratch("inprocess") / "history.csv");
+  const History b = readHistory(scratch("processes") / "history.csv");
+  ASSERT_EQ(long(a.rows.size()), increments);
+  ASSERT_EQ(a.rows.size(), b.rows.size());
   double worst = 0;
-  for (std::size_t i = 0; i < a.size(); ++i)
-    for (std::size_t c = 0; c < columns.size(); ++c) {
-      const double scale = std::max(std::abs(a[i][c]), 1e-300);
-      worst = std::max(worst, std::abs(a[i][c] - b[i][c]) / scale);
-      EXPECT_LE(std::abs(a[i][c] - b[i][c]), 1e-8 * scale)
-          << columns[c] << " at increment " << i + 1;
+  for (std::size_t i = 0; i < a.rows.size(); ++i)
+    for (const auto& c : columns) {
+      const double x = a.value(i, c), y = b.value(i, c);
+      const double scale = std::max(std::abs(x), 1e-300);
+      worst = std::max(worst, std::abs(x - y) / scale);
+      EXPECT_LE(std::abs(x - y), 1e-8 * scale) << c << " at increment " << i + 1;
     }
   std::printf("  %ld increments, largest relative difference %.1e\n", increments, worst);
-  EXPECT_NEAR(b.back()[2], 8.0, 1e-9 * 8);
+  EXPECT_NEAR(b.value(b.rows.size() - 1, "h"), 8.0, 1e-9 * 8);
+}
+
+// The loop drives local participants exactly as it drives remote ones, and ParticipantClient
+// answers with the same ParticipantResponder a LocalParticipant calls: the history is the same
+// to the last printed digit in every column but the timings (seconds.*) and the bytes moved.
+TEST(CoupledRunIdentity, LocalParticipantsEqualThreeProcessesToTheLastDigitOnCoarseSceneA) {
+  long increments = 0;
+  const double direct = runInOneProcess(InProcessTransport::Direct, scratch("direct"), increments);
+  const double processes = runThreeProcesses(scratch("processes_direct"));
+  std::printf("  wall time: local participants %.2f s, three processes %.2f s\n", direct,
+              processes);
+  const History a = readHistory(scratch("direct") / "history.csv");
+  const History b = readHistory(scratch("processes_direct") / "history.csv");
+  ASSERT_EQ(long(a.rows.size()), increments);
+  ASSERT_EQ(a.rows.size(), b.rows.size());
+  ASSERT_EQ(a.names, b.names);
+  std::size_t compared = 0;
+  for (std::size_t c = 0; c < a.names.size(); ++c) {
+    const std::string& name = a.names[c];
+    if (name.rfind("seconds.", 0) == 0 || name.rfind("bytes.", 0) == 0) continue;
+    for (std::size_t i = 0; i < a.rows.size(); ++i, ++compared)
+      EXPECT_EQ(a.rows[i][c], b.rows[i][c]) << name << " at increment " << i + 1;
+  }
+  std::printf("  %ld increments, %zu cells identical\n", increments, compared);
 }
 
 // The monolithic solve of the last condensed system (trial or correction): the sheet's reduced
@@ -146,151 +196,115 @@ double relativeDifference(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
   return (a - b).norm() / b.norm();
 }
 
-// Partitioned = monolithic over the whole coarse run: the participants are driven as the
-// coupler drives them (condense, interface solve with contact and its state switches, recover,
-// R-minimum, commit, contact totals), and in every increment the same increment is also solved
-// monolithically, without condensation (monolithicSolve). The Schur complements are exact, so every participant's trial increment must agree; asserted 1e-8
-// relative (the penalty makes the coupled matrix ~1e6 times stiffer than the bodies).
-// Drives sheet, die and contact as the coupler does over the first `max_increments` increments
-// of coarse scene A (or to its end) and solves every trial also monolithically; with `correct`,
-// also one equilibrium correction per increment (condenseCorrection, the interface solve with
-// the contact's correction terms, applyCorrection), likewise against its monolithic solve.
+// Partitioned = monolithic in every interface solve of the coupler's loop: each solve the loop
+// shows (InterfaceSolveObserver::solved, while the participants hold the state they condensed it
+// from) is solved again without condensation (monolithicSolve), and once the participants have
+// taken it (answered) their recovered increments are compared with it: the sheet's reduced-
+// system solution and the die's nodal increment. The Schur complements are exact, so they must
+// agree; asserted 1e-8 relative (the penalty makes the coupled matrix ~1e6 times stiffer than
+// the bodies).
+class MonolithicComparison : public InterfaceSolveObserver {
+ public:
+  MonolithicComparison(const SheetModel& sheet, const DieModel& die) : sheet_(sheet), die_(die) {}
+
+  void solved(const InterfaceSolve& solve) override {
+    const std::size_t s = block(solve, "sheet"), d = block(solve, "die");
+    const auto& blocks = solve.system.blocks();
+    std::vector<Eigen::VectorXd> delta = {Eigen::VectorXd::Zero(blocks[s].g.size()),
+                                          Eigen::VectorXd::Zero(blocks[d].g.size())};
+    if (!solve.mismatch.empty()) delta = {solve.mismatch[s], solve.mismatch[d]};
+    z_ = monolithicSolve(sheet_, die_, blocks[s].geometry.G, blocks[d].geometry.G, solve.contact,
+                         delta);
+    sheet_unknowns_ = sheet_.lastSystem().K.rows();
+  }
+
+  void answered(const InterfaceSolve& solve) override {
+    const char* what = solve.correction ? "correction" : "trial";
+    const double ds = relativeDifference(z_.head(sheet_unknowns_), sheet_.lastSolution());
+    const double dd =
+        relativeDifference(z_.tail(z_.size() - sheet_unknowns_), die_.trialNodalIncrement());
+    EXPECT_LE(ds, 1e-8) << "sheet, " << what << ", increment " << solve.increment;
+    EXPECT_LE(dd, 1e-8) << "die, " << what << ", increment " << solve.increment;
+    double& worst = solve.correction ? compared.worst_correction : compared.worst_trial;
+    worst = std::max({worst, ds, dd});
+    ++(solve.correction ? compared.corrections : compared.trials);
+  }
+
+  struct Compared {
+    long trials = 0, corrections = 0;  // solves compared
+    double worst_trial = 0, worst_correction = 0;  // largest relative differences
+  } compared;
+
+ private:
+  static std::size_t block(const InterfaceSolve& solve, const std::string& role) {
+    for (std::size_t i = 0; i < solve.system.blocks().size(); ++i)
+      if (solve.system.role(i) == role) return i;
+    ADD_FAILURE() << "no " << role << " in the interface system";
+    return 0;
+  }
+
+  const SheetModel& sheet_;
+  const DieModel& die_;
+  Eigen::VectorXd z_;
+  Eigen::Index sheet_unknowns_ = 0;
+};
+
+// Coarse scene A with `equilibrium_iterations` corrections per increment, to its end or to
+// `increments`, with the monolithic comparison watching every interface solve.
 struct IdentityRun {
   long increments = 0;
   double h = 0;
-  double worst_trial = 0, worst_correction = 0;
-  std::vector<std::pair<double, double>> residuals;  // per correction: before, after
+  MonolithicComparison::Compared compared;
+  History history;
 };
 
-IdentityRun runCoarseSceneA(long max_increments, bool correct) {
-  const SceneParameters scene = loadScene(kScene);
+IdentityRun runCoarseSceneA(int equilibrium_iterations, std::optional<long> increments,
+                            const std::string& folder) {
+  SceneParameters scene = loadScene(kScene);
+  scene.numerics.equilibrium_iterations = equilibrium_iterations;
+  scene.end.increments = increments;
   SheetModel sheet(scene);
   DieModel die(scene);
-  NodeToSegmentContact contact(scene, scene.sheet->thickness);
-  std::vector<Target> targets = {{"h", *scene.end.bulge_height, "", true}};
-  RMinimumControl control(targets);
-  std::map<std::string, double> state = {{"h", 0.0}};
+  MonolithicComparison comparison(sheet, die);
   IdentityRun run;
-  // The interface part of the residual-force correction, as the coupler does it.
-  InterfaceForceCorrection forces(2);
-  double last_r = 1;
-  auto compare = [&](const Eigen::SparseMatrix<double>& Gs, const Eigen::SparseMatrix<double>& Gd,
-                     const ContactContribution& c, const std::vector<Eigen::VectorXd>& delta,
-                     double& worst, const char* what) {
-    const Eigen::VectorXd z = monolithicSolve(sheet, die, Gs, Gd, c, delta);
-    const Eigen::Index ns = sheet.lastSystem().K.rows();
-    const double ds = relativeDifference(z.head(ns), sheet.lastSolution());
-    const double dd = relativeDifference(z.tail(z.size() - ns), die.trialNodalIncrement());
-    EXPECT_LE(ds, 1e-8) << "sheet, " << what << ", increment " << run.increments;
-    EXPECT_LE(dd, 1e-8) << "die, " << what << ", increment " << run.increments;
-    worst = std::max({worst, ds, dd});
-  };
-  auto setContactForces = [&](Eigen::Index points, Eigen::Index sheet_rows) {
-    const Eigen::VectorXd f = contact.pointForces(points);
-    sheet.setContactForces(f.head(sheet_rows));
-    die.setContactForces(f.tail(f.size() - sheet_rows));
-    forces.setContactForces(0, f.head(sheet_rows));
-    forces.setContactForces(1, f.tail(f.size() - sheet_rows));
-  };
-  // delta_i / r_est added to both participants' g; returns the delta_i / r_est.
-  auto addMismatch = [&](CondensedSystem& s, CondensedSystem& d, double r_est) {
-    const std::vector<Eigen::VectorXd> delta = {forces.mismatch(0, s.geometry.G) / r_est,
-                                                forces.mismatch(1, d.geometry.G) / r_est};
-    s.g += delta[0];
-    d.g += delta[1];
-    return delta;
-  };
-  for (bool ends = false; !ends && run.increments < max_increments;) {
-    IncrementLoad load;
-    load.increment = ++run.increments;
-    load.stroke_increment = scene.loading.trial_increment;
-    load.residual_step_fraction = correctionStepEstimate(last_r);
-    CondensedSystem cs = sheet.condense(load), cd = die.condense(load);
-    const Eigen::VectorXd gs = cs.g, gd = cd.g;
-    const std::vector<Eigen::VectorXd> delta = addMismatch(cs, cd, load.residual_step_fraction);
-    const InterfaceSystem system({"sheet", "die"}, {cs, cd});
-    contact.prepare(system);
-    InterfaceSolution solution;
-    ContactContribution c;
-    for (int pass = 0;; ++pass) {
-      EXPECT_LT(pass, 100);
-      if (pass >= 100) return run;
-      c = contact.contribution(system);
-      solution = system.solve(c, "identity test");
-      if (contact.evaluate(solution.point_displacements) == 0) break;
-    }
-    const Recovery rs = sheet.recover(solution.dx[0]), rd = die.recover(solution.dx[1]);
-    compare(cs.geometry.G, cd.geometry.G, c, delta, run.worst_trial, "trial");
-
-    std::vector<LimitCandidate> limits;
-    for (const auto* r : {&rs, &rd})
-      for (const auto& l : r->limits) limits.push_back({l.value, l.kind, "participant", l.where});
-    for (const auto& l : contact.limits()) limits.push_back(l);
-    std::map<std::string, double> quantities = rs.quantity_increments;
-    const StepDecision decision = control.decide(limits, state, quantities);
-    EXPECT_GT(decision.r_min, scene.numerics.min_step_fraction) << decision.controlling;
-    contact.commit(decision.r_min);
-    const Summary s = sheet.commit(decision.r_min);
-    die.commit(decision.r_min);
-    forces.addGiven(0, decision.r_min * (cs.S * solution.dx[0] - gs));
-    forces.addGiven(1, decision.r_min * (cd.S * solution.dx[1] - gd));
-    last_r = decision.r_min;
-    setContactForces(system.pointCount(), cs.geometry.G.rows());
-    state["h"] = s.at("h");
-    ends = decision.ends;
-    if (!correct || ends) continue;
-
-    // One equilibrium correction (Coupler::iterateEquilibrium with numerics.equilibrium_iterations 1,
-    // kept whatever the residual does).
-    const CorrectionSystem xs = sheet.condenseCorrection(), xd = die.condenseCorrection();
-    CondensedSystem bs = cs, bd = cd;
-    bs.S = *xs.S;
-    bs.symmetric = xs.symmetric;
-    bs.g = xs.g;
-    bs.geometry = xs.geometry;
-    bd.g = xd.g;
-    bd.geometry = xd.geometry;
-    const std::vector<Eigen::VectorXd> delta_c = addMismatch(bs, bd, 1.0);
-    const InterfaceSystem correction({"sheet", "die"}, {bs, bd});
-    contact.prepareCorrection(correction);
-    const ContactContribution cc = contact.contribution(correction);
-    const InterfaceSolution x = correction.solve(cc, "identity test, correction");
-    contact.commitCorrection(x.point_displacements);
-    sheet.applyCorrection(x.dx[0]);
-    die.applyCorrection(x.dx[1]);
-    forces.addGiven(0, bs.S * x.dx[0] - xs.g);
-    forces.addGiven(1, bd.S * x.dx[1] - xd.g);
-    compare(xs.geometry.G, xd.geometry.G, cc, delta_c, run.worst_correction, "correction");
-    setContactForces(correction.pointCount(), xs.geometry.G.rows());
-    const double after = std::max(sheet.condenseCorrection().residual_norm,
-                                  die.condenseCorrection().residual_norm);
-    run.residuals.emplace_back(std::max(xs.residual_norm, xd.residual_norm), after);
-    state["h"] = sheet.poleRise();
-  }
-  run.h = state["h"];
+  run.increments = runInProcess(scene, {{"sheet", &sheet}, {"die", &die}},
+                                InProcessTransport::Direct, scratch(folder).string(), &comparison);
+  run.h = sheet.poleRise();
+  run.compared = comparison.compared;
+  run.history = readHistory(scratch(folder) / "history.csv");
   return run;
 }
 
 TEST(CoupledRunIdentity, PartitionedEqualsMonolithicInEveryIncrementOfCoarseSceneA) {
-  const IdentityRun run = runCoarseSceneA(400, false);
+  const IdentityRun run = runCoarseSceneA(0, std::nullopt, "trial");
   EXPECT_NEAR(run.h, 8.0, 1e-9 * 8);
-  std::printf("  %ld increments to h = %g, largest relative difference partitioned vs monolithic %.1e\n",
-              run.increments, run.h, run.worst_trial);
+  EXPECT_EQ(run.compared.trials, run.increments);
+  std::printf("  %ld increments to h = %g, largest relative difference partitioned vs monolithic "
+              "%.1e\n", run.increments, run.h, run.compared.worst_trial);
 }
 
 // The equilibrium correction is the same exact condensation: with the sheet's tangent assembled
 // again at the committed state and the die's of the increment, its partitioned solve equals the
-// monolithic one (asserted 1e-8, as the trial's). In the first three increments (elastic) one
-// correction removes at least 99 % of the trial's residual (measured: 0.705 -> 0.0019, i.e. 99.7 %).
+// monolithic one (asserted 1e-8, as the trial's). One correction per increment
+// (numerics.equilibrium_iterations 1) over 60 increments; in the first three (elastic) it
+// removes at least 99 % of the trial's residual (residual_norm.committed -> residual_norm of
+// history.csv; measured: 0.701 -> 0.00188, i.e. 99.7 %).
 TEST(CoupledRunIdentity, EquilibriumCorrectionPartitionedEqualsMonolithic) {
-  const IdentityRun run = runCoarseSceneA(60, true);
-  ASSERT_GE(run.residuals.size(), 3u);
-  for (int k = 0; k < 3; ++k)
-    EXPECT_LT(run.residuals[k].second, 0.01 * run.residuals[k].first) << "increment " << k + 1;
-  std::printf("  %ld increments with a correction: largest relative difference partitioned vs "
+  const IdentityRun run = runCoarseSceneA(1, 60, "correction");
+  EXPECT_EQ(run.increments, 60);
+  EXPECT_GE(run.compared.corrections, 50);
+  const History& h = run.history;
+  ASSERT_GE(h.rows.size(), 3u);
+  for (std::size_t k = 0; k < 3; ++k) {
+    ASSERT_EQ(h.rows[k][h.column("equilibrium.corrections")], "1") << "increment " << k + 1;
+    EXPECT_LT(h.value(k, "residual_norm"), 0.01 * h.value(k, "residual_norm.committed"))
+        << "increment " << k + 1;
+  }
+  std::printf("  %ld increments, %ld corrections: largest relative difference partitioned vs "
               "monolithic %.1e (trial %.1e); increment 1 residual %.3g -> %.3g\n",
-              run.increments, run.worst_correction, run.worst_trial, run.residuals[0].first,
-              run.residuals[0].second);
+              run.increments, run.compared.corrections, run.compared.worst_correction,
+              run.compared.worst_trial, h.value(0, "residual_norm.committed"),
+              h.value(0, "residual_norm"));
 }
 
 }  // namespace

@@ -1,6 +1,8 @@
 // The coupler's equilibrium iteration as a protocol (Coupler::iterateEquilibrium), in one
 // process on the stand-in spring chains (cases/spring_chains.textproto with
-// numerics.equilibrium_iterations: 2), with participants whose corrections follow a script:
+// numerics.equilibrium_iterations: 2), each test twice: over in-memory channels (RemoteParticipant
+// and ParticipantClient) and with local participants (LocalParticipant, no channel); with
+// participants whose corrections follow a script:
 // their right-hand side is zero (so the run's path is that of the paper's scheme, whatever the
 // coupler decides) and their residual norm is scripted per increment. Checked: a falling
 // residual is kept, a rising one undone (revertCorrection on every participant, Settle.revert),
@@ -90,7 +92,8 @@ struct ScriptedRun {
 
 // Runs the spring chains with two iterations; the first chain follows `after` from increment
 // `from` on, the others always converge.
-ScriptedRun runScripted(long from, Script after, const std::string& folder) {
+ScriptedRun runScripted(long from, Script after, const std::string& folder,
+                        InProcessTransport transport) {
   SceneParameters scene =
       loadScene(std::string(FLEXDIE_SOURCE_DIR) + "/cases/spring_chains.textproto");
   scene.numerics.equilibrium_iterations = 2;
@@ -103,7 +106,7 @@ ScriptedRun runScripted(long from, Script after, const std::string& folder) {
   }
   const fs::path out = fs::temp_directory_path() / folder;
   fs::create_directories(out);
-  EXPECT_EQ(runInProcess(scene, participants, InProcessTransport::Memory, out), 50);
+  EXPECT_EQ(runInProcess(scene, participants, transport, out), 50);
   std::ifstream in(out / "history.csv");
   std::string line, cell;
   std::getline(in, line);
@@ -121,8 +124,16 @@ ScriptedRun runScripted(long from, Script after, const std::string& folder) {
   return r;
 }
 
-TEST(EquilibriumIteration, AFallingResidualIsKept) {
-  const ScriptedRun r = runScripted(1000000, Script::Converges, "flexdie_equilibrium_kept");
+class EquilibriumIteration : public ::testing::TestWithParam<InProcessTransport> {
+ protected:
+  ScriptedRun run(long from, Script after, const std::string& folder) const {
+    return runScripted(from, after, folder + suffix(), GetParam());
+  }
+  std::string suffix() const { return GetParam() == InProcessTransport::Direct ? "_direct" : ""; }
+};
+
+TEST_P(EquilibriumIteration, AFallingResidualIsKept) {
+  const ScriptedRun r = run(1000000, Script::Converges, "flexdie_equilibrium_kept");
   ASSERT_EQ(r.rows.size(), 50u);
   int iterated = 0;
   for (const auto& row : r.rows) {
@@ -154,12 +165,12 @@ void expectUndoneAndBackedOff(const ScriptedRun& r, const char* diverged) {
     for (long k : kUndoneFrom10) EXPECT_EQ(chain->reverted_.count(k), 1u) << k;
 }
 
-TEST(EquilibriumIteration, ARisingResidualIsUndoneAndBackedOff) {
-  expectUndoneAndBackedOff(runScripted(10, Script::Grows, "flexdie_equilibrium_undone"), "0");
+TEST_P(EquilibriumIteration, ARisingResidualIsUndoneAndBackedOff) {
+  expectUndoneAndBackedOff(run(10, Script::Grows, "flexdie_equilibrium_undone"), "0");
 }
 
-TEST(EquilibriumIteration, ACorrectionThatCannotBeAppliedIsUndoneAsDiverged) {
-  const ScriptedRun r = runScripted(10, Script::Breaks, "flexdie_equilibrium_diverged");
+TEST_P(EquilibriumIteration, ACorrectionThatCannotBeAppliedIsUndoneAsDiverged) {
+  const ScriptedRun r = run(10, Script::Breaks, "flexdie_equilibrium_diverged");
   const auto& row = r.rows.at(9);  // increment 10
   EXPECT_EQ(row.at("equilibrium.reverted"), "1");
   EXPECT_EQ(row.at("equilibrium.diverged"), "1");
@@ -172,9 +183,8 @@ TEST(EquilibriumIteration, ACorrectionThatCannotBeAppliedIsUndoneAsDiverged) {
 // state reports the iteration as diverged; the coupler undoes it and the participant condenses
 // from the committed trial's state, so the run goes on to its end (50 increments) with the same
 // back-off as for a growing residual.
-TEST(EquilibriumIteration, ANextIncrementThatCannotBeCondensedAheadUndoesTheIteration) {
-  const ScriptedRun r =
-      runScripted(10, Script::CannotCondenseAhead, "flexdie_equilibrium_condense_ahead");
+TEST_P(EquilibriumIteration, ANextIncrementThatCannotBeCondensedAheadUndoesTheIteration) {
+  const ScriptedRun r = run(10, Script::CannotCondenseAhead, "flexdie_equilibrium_condense_ahead");
   expectUndoneAndBackedOff(r, "1");
   for (long k : kUndoneFrom10) EXPECT_EQ(r.chains[0]->failed_condensations_.at(k), 1) << k;
 }
@@ -194,7 +204,7 @@ class ChainThatStopsAt : public SpringChain {
   long at_;
 };
 
-TEST(EquilibriumIteration, ANextIncrementThatCannotBeCondensedStopsAfterTheHistoryRow) {
+TEST_P(EquilibriumIteration, ANextIncrementThatCannotBeCondensedStopsAfterTheHistoryRow) {
   SceneParameters scene =
       loadScene(std::string(FLEXDIE_SOURCE_DIR) + "/cases/spring_chains.textproto");
   scene.numerics.equilibrium_iterations = 0;
@@ -207,10 +217,10 @@ TEST(EquilibriumIteration, ANextIncrementThatCannotBeCondensedStopsAfterTheHisto
       chains.push_back(std::make_unique<SpringChain>(c));
     participants.emplace_back(c.role, chains.back().get());
   }
-  const fs::path out = fs::temp_directory_path() / "flexdie_condense_ahead_stops";
+  const fs::path out = fs::temp_directory_path() / ("flexdie_condense_ahead_stops" + suffix());
   fs::create_directories(out);
   try {
-    runInProcess(scene, participants, InProcessTransport::Memory, out);
+    runInProcess(scene, participants, GetParam(), out);
     FAIL() << "the run went on past a participant that could not condense";
   } catch (const UserError& e) {
     const std::string what = e.what();
@@ -223,6 +233,13 @@ TEST(EquilibriumIteration, ANextIncrementThatCannotBeCondensedStopsAfterTheHisto
   while (std::getline(in, line)) last = line;
   EXPECT_EQ(last.substr(0, last.find(',')), "6") << "increment 6's row is in history.csv";
 }
+
+INSTANTIATE_TEST_SUITE_P(Transports, EquilibriumIteration,
+                         ::testing::Values(InProcessTransport::Memory, InProcessTransport::Direct),
+                         [](const auto& info) {
+                           return info.param == InProcessTransport::Direct ? "LocalParticipants"
+                                                                           : "MemoryChannels";
+                         });
 
 }  // namespace
 }  // namespace flexdie

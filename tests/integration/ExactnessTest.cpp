@@ -1,7 +1,8 @@
 // Exact identity of the coupling (ARCHITECTURE.md): the static-explicit R-minimum scheme makes
 // each increment one linear solve, so the partitioned run (three processes, one participant in
-// Python), the in-process runs (same classes, in-memory and ZeroMQ inproc:// channels) and the
-// monolithic reference (one dense global matrix, no condensation) must agree to round-off.
+// Python), the in-process runs (same classes: local participants without a channel, and over
+// in-memory, ZeroMQ inproc:// and ipc:// channels) and the monolithic reference (one dense global
+// matrix, no condensation) must agree to round-off.
 // Tolerance 1e-10 relative on every nodal displacement after 50 increments: round-off of ~50
 // solves of condition ~1e2 is ~1e-13, so 1e-10 leaves margin yet catches any modelling slip
 // (a wrong G entry or a dropped tie term changes the answer at 1e-3 or more).
@@ -92,6 +93,10 @@ TEST(Exactness, TheStandInStepsAreMostlyLimited) {
   int limited = 0;
   for (double r : reference().monolithic.rMin()) limited += r < 1.0;
   EXPECT_GE(limited, 40);
+}
+
+TEST(Exactness, LocalParticipantsEqualMonolithic) {
+  expectInProcessMatches(InProcessTransport::Direct, "flexdie_exact_direct");
 }
 
 TEST(Exactness, InProcessMemoryEqualsMonolithic) {
