@@ -114,18 +114,7 @@ void Coupler::step(RMinimumControl& control, bool& ends) {
   std::map<std::string, double> increments;
   recoverTrial(solution, limits, increments);
   if (observer_) observer_->answered(observed);
-  if (contact_)
-    for (const auto& l : contact_->limits()) limits.push_back(l);
-  StepDecision decision = control.decide(limits, merged_, increments);
-  if (decision.r_min < scene_.numerics.min_step_fraction) {
-    throw NumericalBreakdown("increment " + std::to_string(increment_) + ": r_min = " +
-                             std::to_string(decision.r_min) + " below min_step_fraction, set by " +
-                             decision.controlling + likelyCause() + "; last committed state: " +
-                             committedState());
-  }
-  ends = decision.ends || (scene_.end.increments && increment_ >= *scene_.end.increments);
-  if (ends) decision.output_tags.push_back("final");
-
+  const StepDecision decision = decide(control, std::move(limits), increments, ends);
   // Not on an increment that lands on a reported value or the end (both have output tags): a
   // correction would move h (under stroke control) off the value r_out landed on. Nor while
   // backing off after undone iterations (where they are undone, they mostly are again: the
@@ -199,6 +188,22 @@ void Coupler::recoverTrial(const InterfaceSolution& solution, std::vector<LimitC
       limits.push_back({l.value, l.kind, peer.link->role(), l.where});
     for (const auto& [name, value] : recovery.quantity_increments) increments.emplace(name, value);
   }
+}
+
+StepDecision Coupler::decide(RMinimumControl& control, std::vector<LimitCandidate> limits,
+                             const std::map<std::string, double>& increments, bool& ends) {
+  if (contact_)
+    for (const auto& l : contact_->limits()) limits.push_back(l);
+  StepDecision decision = control.decide(limits, merged_, increments);
+  if (decision.r_min < scene_.numerics.min_step_fraction) {
+    throw NumericalBreakdown("increment " + std::to_string(increment_) + ": r_min = " +
+                             std::to_string(decision.r_min) + " below min_step_fraction, set by " +
+                             decision.controlling + likelyCause() + "; last committed state: " +
+                             committedState());
+  }
+  ends = decision.ends || (scene_.end.increments && increment_ >= *scene_.end.increments);
+  if (ends) decision.output_tags.push_back("final");
+  return decision;
 }
 
 void Coupler::postCommit(const InterfaceSystem& system, const StepDecision& decision, bool iterate,

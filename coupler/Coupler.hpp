@@ -95,6 +95,10 @@ class Coupler {
   // InterfaceIncrement to every participant, then their Limits into `limits` and `increments`.
   void recoverTrial(const InterfaceSolution& solution, std::vector<LimitCandidate>& limits,
                     std::map<std::string, double>& increments);
+  // r_min from every limit (the participants', the contact's, r_out); NumericalBreakdown below
+  // numerics.min_step_fraction. `ends`: the run ends with this increment (tag "final").
+  StepDecision decide(RMinimumControl& control, std::vector<LimitCandidate> limits,
+                      const std::map<std::string, double>& increments, bool& ends);
   void postCommit(const InterfaceSystem& system, const StepDecision& decision, bool iterate,
                   const std::optional<IncrementLoad>& next);
   // The participants' committed summaries into merged_ (and their times into the phases).
