@@ -39,6 +39,10 @@ struct Surface {
   std::string name;  // e.g. "bottom", "top"; the coupler refers to it as "<role>.<name>"
   std::vector<int> points;
   int outward_side = +1;
+  // The body's reference thickness at this surface [mm] (a sheet's t0), >= 0: the coupler bounds
+  // a contact pair's penetration by numerics.max_penetration_fraction of the smaller positive
+  // thickness of its two surfaces; 0: a bulk body.
+  double thickness = 0;
 };
 
 // Interface points in current coordinates and the sparse map G from interface DOF increments to

@@ -41,8 +41,7 @@ std::vector<Target> targetsOf(const SceneParameters& scene) {
 Coupler::Coupler(SceneParameters scene, CouplerOptions options)
     : scene_(std::move(scene)), options_(std::move(options)), start_(std::chrono::steady_clock::now()) {
   if (!scene_.contacts.empty())
-    contact_ = std::make_unique<NodeToSegmentContact>(
-        scene_, scene_.sheet ? scene_.sheet->thickness : 1.0);
+    contact_ = std::make_unique<NodeToSegmentContact>(scene_);
   std::filesystem::create_directories(options_.output_folder);
   history_ = std::make_unique<HistoryWriter>(options_.output_folder + "/history.csv");
   paraview_ = std::make_unique<ParaViewCollection>(options_.output_folder, scene_.name);
@@ -522,18 +521,22 @@ std::string Coupler::likelyCause() const {
 }
 
 void Coupler::checkPenetration() const {
-  // A penalty contact that lets the bodies overlap by more than a fraction of the sheet's
-  // thickness gives a wrong answer, not a less accurate one: stop (the row is in history.csv).
-  const auto it = merged_.find("contact.max_penetration");
-  if (!scene_.sheet || it == merged_.end()) return;
-  const double bound = scene_.numerics.max_penetration_fraction * scene_.sheet->thickness;
-  if (it->second <= bound) return;
-  throw NumericalBreakdown("increment " + std::to_string(increment_) + ": contact penetration " +
-                           std::to_string(it->second) + " mm exceeds numerics.max_penetration_fraction = " +
-                           std::to_string(scene_.numerics.max_penetration_fraction) +
-                           " of the sheet's t0 (" + std::to_string(bound) +
-                           " mm): the penalty no longer holds the contact (raise numerics.normal_penalty_factor, "
-                           "or the step limits); last committed state: " + committedState());
+  // A penalty contact that lets the bodies overlap by more than a fraction of the thinner body's
+  // thickness (a sheet's t0, Surface::thickness) gives a wrong answer, not a less accurate one:
+  // stop (the row is in history.csv). A pair of bulk bodies only has no such bound.
+  if (!contact_) return;
+  const double fraction = scene_.numerics.max_penetration_fraction;
+  for (const auto& pair : contact_->penetrations()) {
+    const double bound = fraction * pair.thickness;
+    if (pair.penetration <= bound) continue;
+    throw NumericalBreakdown(
+        "increment " + std::to_string(increment_) + ": contact penetration " +
+        std::to_string(pair.penetration) + " mm of " + pair.slave + " on " + pair.master +
+        " exceeds numerics.max_penetration_fraction = " + std::to_string(fraction) +
+        " of the thickness " + std::to_string(pair.thickness) + " mm (" + std::to_string(bound) +
+        " mm): the penalty no longer holds the contact (raise numerics.normal_penalty_factor, "
+        "or the step limits); last committed state: " + committedState());
+  }
 }
 
 void Coupler::progress(const StepDecision& decision, bool final) {

@@ -25,11 +25,10 @@ constexpr double kImmediateFraction = 1e-5;
 constexpr double kImmediateTouchFraction = 1e-3;
 }  // namespace
 
-NodeToSegmentContact::NodeToSegmentContact(const SceneParameters& scene, double length_scale)
+NodeToSegmentContact::NodeToSegmentContact(const SceneParameters& scene)
     : pair_parameters_(scene.contacts),
       normal_factor_(scene.numerics.normal_penalty_factor),
-      tangential_factor_(scene.numerics.tangential_penalty_factor),
-      length_scale_(length_scale) {
+      tangential_factor_(scene.numerics.tangential_penalty_factor) {
   for (const auto& t : scene.rigid_tools) tools_.emplace_back(t);
 }
 
@@ -39,6 +38,7 @@ void NodeToSegmentContact::setUp(const InterfaceSystem& system) {
     Pair pair;
     pair.parameters = p;
     std::tie(pair.slave_block, pair.slave) = system.surface(p.slave);
+    std::vector<double> thickness{pair.slave->thickness};
     for (const auto& tool : tools_)
       if (tool.name() == p.master) pair.tool = &tool;
     if (!pair.tool) {
@@ -46,9 +46,13 @@ void NodeToSegmentContact::setUp(const InterfaceSystem& system) {
       pair.master_block = block;
       pair.master_points = master->points;
       pair.master_side = master->outward_side;
+      thickness.push_back(master->thickness);
       if (master->points.size() < 2)
         throw UserError("contact master '" + p.master + "' needs at least two points");
     }
+    for (double t : thickness)
+      if (t > 0 && (pair.thickness == 0 || t < pair.thickness)) pair.thickness = t;
+    pair.length_scale = pair.thickness > 0 ? pair.thickness : 1.0;
     pairs_.push_back(pair);
     for (int local : pair.slave->points) {
       ContactPoint c;
@@ -139,7 +143,7 @@ void NodeToSegmentContact::prepare(const InterfaceSystem& system) {
   const Eigen::Matrix2Xd x = system.points();
   const Eigen::VectorXd k = system.pointStiffness();
   statistics_ = {};
-  const double touch = 1e-9 * length_scale_;
+  statistics_.pair_penetration.assign(pairs_.size(), 0.0);
   // One penalty scale per contact pair: the median over its slave points of the smaller of each
   // point's two condensed stiffnesses. The smaller one is the material's: at a wall or an axis
   // the other includes the essential condition's penalty, which must not enter the contact's.
@@ -160,10 +164,15 @@ void NodeToSegmentContact::prepare(const InterfaceSystem& system) {
       if (active(c)) switchState(c, ContactState::Free);  // slid off the master's end
       continue;
     }
+    const double touch = 1e-9 * pairs_[c.pair].length_scale;
     if (!active(c) && (c.gap <= touch || c.touching)) switchState(c, touchState(c));
     c.touching = false;
     c.flips = 0;
-    if (active(c)) statistics_.max_penetration = std::max(statistics_.max_penetration, -c.gap);
+    if (active(c)) {
+      statistics_.max_penetration = std::max(statistics_.max_penetration, -c.gap);
+      auto& pair = statistics_.pair_penetration[c.pair];
+      pair = std::max(pair, -c.gap);
+    }
   }
 }
 
@@ -325,7 +334,7 @@ void NodeToSegmentContact::commit(double r) {
     if (active(c)) {
       land(c, r);
     } else if (c.candidate && c.gap > 0 &&
-               c.gap + r * c.dgap_n <= 1e-9 * std::max(c.gap, length_scale_)) {
+               c.gap + r * c.dgap_n <= 1e-9 * std::max(c.gap, pairs_[c.pair].length_scale)) {
       c.touching = true;
     }
   }
@@ -397,6 +406,15 @@ Eigen::VectorXd NodeToSegmentContact::pointForces(Eigen::Index points) const {
     }
   }
   return f;
+}
+
+std::vector<PairPenetration> NodeToSegmentContact::penetrations() const {
+  std::vector<PairPenetration> out;
+  for (std::size_t k = 0; k < pairs_.size() && k < statistics_.pair_penetration.size(); ++k)
+    if (pairs_[k].thickness > 0)
+      out.push_back({pairs_[k].parameters.slave, pairs_[k].parameters.master,
+                     statistics_.pair_penetration[k], pairs_[k].thickness});
+  return out;
 }
 
 std::map<std::string, double> NodeToSegmentContact::summary() const {

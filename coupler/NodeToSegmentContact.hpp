@@ -18,6 +18,8 @@
 // out-of-balance forces it enters divided by the last r_min clamped to [0.02, 1] (gapScale()),
 // so a step of about the last one's size closes all of it (coarse scene B: penetration 25 x
 // smaller, drift spike 60 -> 24 %).
+// Each pair's length scale, for the tolerance of a touch, is the thickness its surfaces declare
+// (the smaller positive Surface::thickness: a sheet's t0), 1 mm between bulk bodies.
 // Penalties are relative to the slaves' condensed stiffness, one value per contact pair:
 //   beta_n = normal_penalty_factor * k,  beta_t = tangential_penalty_factor * k,
 //   k = median over the pair's slave points of min(k_r, k_z), (k_r, k_z) = the point's two
@@ -73,11 +75,21 @@ struct ContactPoint {
 struct ContactStatistics {
   int active = 0, sticking = 0, slipping = 0, resolves = 0, chatter = 0;
   double max_penetration = 0;   // max(-gap) over active points at the increment start [mm]
+  std::vector<double> pair_penetration;  // the same per contact pair [mm]
+};
+
+// A contact pair's penetration against its bound (Coupler::checkPenetration).
+struct PairPenetration {
+  std::string slave, master;
+  double penetration = 0;  // max(-gap) over the pair's active points at the increment start [mm]
+  double thickness = 0;    // the smaller positive Surface::thickness of the two surfaces [mm]
 };
 
 class NodeToSegmentContact {
  public:
-  NodeToSegmentContact(const SceneParameters& scene, double length_scale);
+  // Each pair's length scale (the tolerance of a touch, 1e-9 of it) is the smaller positive
+  // Surface::thickness of its two surfaces (a rigid tool has none), 1 mm for bulk bodies only.
+  explicit NodeToSegmentContact(const SceneParameters& scene);
 
   // Start of an increment: project every slave point, set penalties, make touching points active.
   void prepare(const InterfaceSystem& system);
@@ -102,6 +114,9 @@ class NodeToSegmentContact {
   // Total contact forces on every interface point after the commit (2M), full 360-degree ring.
   Eigen::VectorXd pointForces(Eigen::Index points) const;
   const ContactStatistics& statistics() const { return statistics_; }
+  // The pairs with a thin body (a positive thickness), with their penetration at the start of
+  // this increment; empty before the first prepare().
+  std::vector<PairPenetration> penetrations() const;
   std::map<std::string, double> summary() const;
   const std::vector<ContactPoint>& points() const { return points_; }
 
@@ -114,6 +129,8 @@ class NodeToSegmentContact {
     std::vector<int> master_points;    // local indices (deformable master)
     int master_side = 1;
     const RigidToolSurface* tool = nullptr;
+    double thickness = 0;      // the smaller positive thickness of the two surfaces; 0: none
+    double length_scale = 1;   // thickness, or 1 mm without one
   };
   void setUp(const InterfaceSystem& system);
   void project(const InterfaceSystem& system, const Eigen::Matrix2Xd& x, ContactPoint& c) const;
@@ -132,7 +149,6 @@ class NodeToSegmentContact {
   std::vector<Pair> pairs_;
   std::vector<ContactPoint> points_;
   double normal_factor_, tangential_factor_;
-  double length_scale_;
   bool set_up_ = false;
   double last_r_ = 1;  // the last committed r_min
   bool correcting_ = false;  // between prepareCorrection and commitCorrection

@@ -93,8 +93,8 @@ InterfaceGeometry DieModel::interfaceGeometry() const {
   g.points = interface_reference_ + d.reshaped(2, m);
   g.G.resize(2 * m, 2 * m);
   g.G.setIdentity();
-  Surface top{"top", {}, +1};
-  Surface wall{"wall", {}, +1};  // from the top down: the outward normal is +r
+  Surface top{"top", {}, +1, 0.0};    // a bulk body: thickness 0
+  Surface wall{"wall", {}, +1, 0.0};  // from the top down: the outward normal is +r
   for (Eigen::Index p = 0; p < m; ++p) {
     const bool on_top = p < top_points_;
     (on_top ? top : wall).points.push_back(int(p));

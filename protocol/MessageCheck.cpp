@@ -58,6 +58,9 @@ class Checker {
     for (const auto& s : g.surfaces()) {
       if (s.outward_side() != 1 && s.outward_side() != -1)
         fail(field + ".surfaces['" + s.name() + "'].outward_side must be +1 or -1");
+      if (!std::isfinite(s.thickness()) || s.thickness() < 0)
+        fail(field + ".surfaces['" + s.name() + "'].thickness = " + std::to_string(s.thickness()) +
+             " must be finite and >= 0");
       for (auto p : s.points())
         if (p >= points)
           fail(field + ".surfaces['" + s.name() + "'] names point " + std::to_string(p) +

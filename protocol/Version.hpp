@@ -4,7 +4,7 @@ namespace flexdie {
 
 // Wire protocol version (docs/protocol.md). Every Envelope carries it; a peer with another
 // version is rejected in the handshake, before any data.
-inline constexpr unsigned kProtocolVersion = 4;
+inline constexpr unsigned kProtocolVersion = 5;
 inline constexpr const char* kSoftwareVersion = "0.1.0";
 
 }  // namespace flexdie

@@ -67,6 +67,7 @@ void toWire(const InterfaceGeometry& geometry, wire::InterfaceGeometry& out) {
     w.set_name(s.name);
     for (int p : s.points) w.add_points(static_cast<unsigned>(p));
     w.set_outward_side(s.outward_side);
+    w.set_thickness(s.thickness);
   }
   for (const auto& name : geometry.dof_names) out.add_dof_names(name);
 }
@@ -83,6 +84,7 @@ InterfaceGeometry fromWire(const wire::InterfaceGeometry& in) {
     Surface s;
     s.name = w.name();
     s.outward_side = w.outward_side();
+    s.thickness = w.thickness();
     s.points.assign(w.points().begin(), w.points().end());
     g.surfaces.push_back(std::move(s));
   }

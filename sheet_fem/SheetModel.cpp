@@ -102,7 +102,7 @@ InterfaceGeometry SheetModel::interfaceGeometry() const {
   std::vector<Eigen::Triplet<double>> g;
   int p = 0;
   for (const auto& [name, side] : faces) {
-    Surface surface{name, {}, side};
+    Surface surface{name, {}, side, p_.thickness};  // a thin body: t0 for the penetration guard
     for (int i : contact_nodes_) {
       const SheetNode& node = body_.nodes()[i];
       const Eigen::Vector2d d(std::cos(node.alpha), std::sin(node.alpha));

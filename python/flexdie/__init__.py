@@ -5,4 +5,4 @@ participant in Python"). It needs the generated bindings `coupling_pb2` and `sce
 the build writes next to this package in `<build>/python` (set PYTHONPATH=<build>/python).
 """
 
-PROTOCOL_VERSION = 4  # the wire protocol spoken; equal to kProtocolVersion of protocol/Version.hpp
+PROTOCOL_VERSION = 5  # the wire protocol spoken; equal to kProtocolVersion of protocol/Version.hpp

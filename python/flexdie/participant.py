@@ -1,4 +1,4 @@
-"""The participant's side of the flexdie wire protocol (version 4), in Python.
+"""The participant's side of the flexdie wire protocol (version 5), in Python.
 
 docs/protocol.md is the contract; this module is one implementation of it, as small as
 CoSimIO's call set:
@@ -49,7 +49,7 @@ except ImportError as _missing:  # pragma: no cover - a set-up error, explained
         f"({_missing}): put the build's python/ folder on PYTHONPATH "
         f"(PYTHONPATH=<build>/python)") from None
 
-from . import PROTOCOL_VERSION  # 4: protocol/Version.hpp, docs/protocol.md
+from . import PROTOCOL_VERSION  # 5: protocol/Version.hpp, docs/protocol.md
 
 COUPLER = "coupler"
 POLL_SLICE_MS = 50          # as the C++ client: poll in slices, look at the monitor in between
@@ -132,6 +132,9 @@ class _Check:
         for s in g.surfaces:
             if s.outward_side not in (1, -1):
                 self.fail(f"{field}.surfaces['{s.name}'].outward_side must be +1 or -1")
+            if not (math.isfinite(s.thickness) and s.thickness >= 0.0):
+                self.fail(f"{field}.surfaces['{s.name}'].thickness = {s.thickness} must be "
+                          f"finite and >= 0")
             for p in s.points:
                 if p >= m:
                     self.fail(f"{field}.surfaces['{s.name}'] names point {p} of {m}")
@@ -674,16 +677,18 @@ def sparse(shape, rows=None, cols=None, values=None):
                                      values=_floats(values))
 
 
-def surface(name, points, outward_side=1):
-    """A Surface: point indices in walking order; outward_side +1 or -1 (docs/protocol.md)."""
+def surface(name, points, outward_side=1, thickness=0.0):
+    """A Surface: point indices in walking order; outward_side +1 or -1; thickness: the body's
+    reference thickness there [mm] for the coupler's penetration guard, 0 for a bulk body
+    (docs/protocol.md)."""
     return coupling_pb2.Surface(name=name, points=[int(p) for p in points],
-                                outward_side=int(outward_side))
+                                outward_side=int(outward_side), thickness=float(thickness))
 
 
 def geometry(points, G, surfaces=(), dof_names=()):
     """An InterfaceGeometry. points: m (r, z) pairs (an m x 2 array or 2 m values); G:
     (2 m) x n, a SparseMatrix (sparse()) or a dense 2-D array; surfaces: Surface messages or
-    (name, points[, outward_side]) tuples."""
+    (name, points[, outward_side[, thickness]]) tuples."""
     g = coupling_pb2.InterfaceGeometry(points=_floats(points), dof_names=list(dof_names))
     g.g.CopyFrom(G if isinstance(G, coupling_pb2.SparseMatrix) else sparse(G))
     for s in surfaces:

@@ -67,7 +67,7 @@ Step increment(NodeToSegmentContact& contact, const InterfaceSystem& system) {
 // it (r = 0.5), then is in contact; the next trial push F = 200 N is carried by the floor up to
 // the penalty's share k / (k + beta) = 1e-4 of the motion.
 TEST(NodeToSegmentContact, AFreePointLandsExactlyOnTheToolThenIsCarried) {
-  NodeToSegmentContact contact(floorScene(0.0), 1.0);
+  NodeToSegmentContact contact(floorScene(0.0));
   Eigen::Vector2d x(3.0, 1.0);
   const Eigen::Vector2d g(0.0, -2.0 * kStiffness);
   Step s = increment(contact, onePoint(x, g));
@@ -91,7 +91,7 @@ TEST(NodeToSegmentContact, AFreePointLandsExactlyOnTheToolThenIsCarried) {
 // d(lambda_n) = N - beta dz, so
 //   r = N / (beta (P + N) / (k + beta) - N) = (k + beta) / (2 beta - k).
 TEST(NodeToSegmentContact, ACompressedPointSeparatesWhereItsForceVanishes) {
-  NodeToSegmentContact contact(floorScene(0.0), 1.0);
+  NodeToSegmentContact contact(floorScene(0.0));
   Eigen::Vector2d x(3.0, 0.0);
   Step s = increment(contact, onePoint(x, {0.0, -100.0}));  // press: lambda_n -> ~100 N
   x += s.r_min * s.d;
@@ -108,7 +108,7 @@ TEST(NodeToSegmentContact, ACompressedPointSeparatesWhereItsForceVanishes) {
 // Zero-length increments never happen: a touching point with no force that is pulled away is
 // released at r = 0 and the increment re-solved, so the free motion is taken whole.
 TEST(NodeToSegmentContact, AZeroForcePointPulledAwayIsReleasedNotAZeroStep) {
-  NodeToSegmentContact contact(floorScene(0.0), 1.0);
+  NodeToSegmentContact contact(floorScene(0.0));
   const Step s = increment(contact, onePoint({3.0, 0.0}, {0.0, 50.0}));
   EXPECT_EQ(s.resolves, 1);
   EXPECT_DOUBLE_EQ(s.r_min, 1.0);
@@ -122,7 +122,7 @@ TEST(NodeToSegmentContact, AZeroForcePointPulledAwayIsReleasedNotAZeroStep) {
 // the gap term of eq. (13) closing the 1e-4 mm: dz = (g - beta gap) / (k + beta) (gapScale 1 in
 // the first increment).
 TEST(NodeToSegmentContact, APointAboutToTouchIsInContactAtOnceNotAZeroStep) {
-  NodeToSegmentContact contact(floorScene(0.0), 1.0);
+  NodeToSegmentContact contact(floorScene(0.0));
   const double gap = 1e-4;
   const Step s = increment(contact, onePoint({3.0, gap}, {0.0, -2.0 * kStiffness}));
   EXPECT_EQ(s.resolves, 1);
@@ -138,7 +138,7 @@ TEST(NodeToSegmentContact, APointAboutToTouchIsInContactAtOnceNotAZeroStep) {
 // r = mu N / (T beta / (k + beta) - mu N k / (k + beta)). The point then slips with the friction
 // force -mu lambda_n t, and the contact matrix is non-symmetric (UMFPACK path).
 TEST(NodeToSegmentContact, AStickingPointSlipsExactlyOnTheFrictionCone) {
-  NodeToSegmentContact contact(floorScene(0.2), 1.0);
+  NodeToSegmentContact contact(floorScene(0.2));
   Eigen::Vector2d x(3.0, 0.0);
   Step s = increment(contact, onePoint(x, {0.0, -100.0}));
   x += s.r_min * s.d;
@@ -164,7 +164,7 @@ TEST(NodeToSegmentContact, AStickingPointSlipsExactlyOnTheFrictionCone) {
 // stopped with r5 = 0 at such a point). Then the friction force lies on the cone and opposes the
 // motion: lambda_t = -mu lambda_n to round-off.
 TEST(NodeToSegmentContact, ANewContactOutsideTheConeSlipsAtOnceNotAZeroStep) {
-  NodeToSegmentContact contact(floorScene(0.2), 1.0);
+  NodeToSegmentContact contact(floorScene(0.2));
   const Step s = increment(contact, onePoint({3.0, 0.0}, {50.0, -100.0}));
   EXPECT_EQ(s.resolves, 1);
   EXPECT_EQ(s.limit.rfind("r5", 0), std::string::npos) << s.limit;
@@ -199,7 +199,7 @@ TEST(NodeToSegmentContact, ASlaveBeyondTheMastersEndHasNoPartner) {
   die.geometry.G.setIdentity();
   die.geometry.surfaces.push_back({"top", {0, 1, 2}, +1});
   const InterfaceSystem system({"sheet", "die"}, {sheet, die});
-  NodeToSegmentContact contact(scene, 1.0);
+  NodeToSegmentContact contact(scene);
   contact.prepare(system);
   ASSERT_EQ(contact.points().size(), 3u);
   EXPECT_TRUE(contact.points()[0].candidate);
@@ -211,10 +211,49 @@ TEST(NodeToSegmentContact, ASlaveBeyondTheMastersEndHasNoPartner) {
   EXPECT_FALSE(contact.points()[2].candidate);
 }
 
+// The penetration bound of a pair comes from the thickness its surfaces declare: the smaller
+// positive one (a sheet's t0 against a bulk die's 0), none for bulk bodies only. A die point
+// 0.02 mm inside the sheet's bottom face is active at once with that penetration.
+TEST(NodeToSegmentContact, APairsPenetrationBoundIsTheThinnerBodysThickness) {
+  SceneParameters scene;
+  scene.contacts.push_back({"die.top", "sheet.bottom", 0.0});
+  for (const double t0 : {0.0, 0.5}) {
+    CondensedSystem sheet;
+    sheet.S = kStiffness * Eigen::Matrix4d::Identity();
+    sheet.g = Eigen::Vector4d::Zero();
+    sheet.geometry.points = (Eigen::Matrix2Xd(2, 2) << 0.0, 10.0, 0.0, 0.0).finished();
+    sheet.geometry.G.resize(4, 4);
+    sheet.geometry.G.setIdentity();
+    sheet.geometry.surfaces.push_back({"bottom", {0, 1}, -1, t0});
+    CondensedSystem die;
+    die.S = kStiffness * Eigen::Matrix2d::Identity();
+    die.g = Eigen::Vector2d::Zero();
+    die.geometry.points = Eigen::Vector2d(5.0, 0.02);
+    die.geometry.G.resize(2, 2);
+    die.geometry.G.setIdentity();
+    die.geometry.surfaces.push_back({"top", {0}, +1, 0.0});
+    NodeToSegmentContact contact(scene);
+    contact.prepare(InterfaceSystem({"sheet", "die"}, {sheet, die}));
+    ASSERT_EQ(contact.points().size(), 1u);
+    EXPECT_NE(contact.points()[0].state, ContactState::Free);
+    EXPECT_NEAR(contact.statistics().max_penetration, 0.02, 1e-14);
+    const auto bounds = contact.penetrations();
+    if (t0 == 0.0) {
+      EXPECT_TRUE(bounds.empty());
+      continue;
+    }
+    ASSERT_EQ(bounds.size(), 1u);
+    EXPECT_EQ(bounds[0].slave, "die.top");
+    EXPECT_EQ(bounds[0].master, "sheet.bottom");
+    EXPECT_EQ(bounds[0].thickness, 0.5);
+    EXPECT_NEAR(bounds[0].penetration, 0.02, 1e-14);
+  }
+}
+
 // The same for a rigid tool: a point past the floor's end (x = 12 > 10) has no partner, so a
 // point rising beside the tool is not pulled onto its end.
 TEST(NodeToSegmentContact, ASlaveBeyondARigidToolsEndHasNoPartner) {
-  NodeToSegmentContact contact(floorScene(0.0), 1.0);
+  NodeToSegmentContact contact(floorScene(0.0));
   contact.prepare(onePoint({12.0, -0.5}, {0.0, 0.0}));
   EXPECT_FALSE(contact.points()[0].candidate);
   contact.prepare(onePoint({9.0, -0.5}, {0.0, 0.0}));
@@ -228,7 +267,7 @@ TEST(NodeToSegmentContact, ASlaveBeyondARigidToolsEndHasNoPartner) {
 // (k + beta) x = beta P / (k + beta), so the penetration shrinks by k / (k + beta), the force
 // grows by beta (-(x + g)) = beta k P / (k + beta)^2, and the point stays in balance.
 TEST(NodeToSegmentContact, ACorrectionClosesThePenetrationAndKeepsTheBalance) {
-  NodeToSegmentContact contact(floorScene(0.0), 1.0);
+  NodeToSegmentContact contact(floorScene(0.0));
   const double P = 100.0, k = kStiffness, beta = 1e4 * kStiffness;
   Eigen::Vector2d x(3.0, 0.0);
   const Step s = increment(contact, onePoint(x, {0.0, -P}));

@@ -166,7 +166,7 @@ IdentityRun runCoarseSceneA(long max_increments, bool correct) {
   const SceneParameters scene = loadScene(kScene);
   SheetModel sheet(scene);
   DieModel die(scene);
-  NodeToSegmentContact contact(scene, scene.sheet->thickness);
+  NodeToSegmentContact contact(scene);
   std::vector<Target> targets = {{"h", *scene.end.bulge_height, "", true}};
   RMinimumControl control(targets);
   std::map<std::string, double> state = {{"h", 0.0}};

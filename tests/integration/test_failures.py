@@ -17,7 +17,7 @@ import zmq
 
 import coupling_pb2 as wire
 
-PROTOCOL_VERSION = 4  # protocol/Version.hpp, docs/protocol.md
+from flexdie import PROTOCOL_VERSION  # protocol/Version.hpp, docs/protocol.md
 
 BIN = os.environ["FLEXDIE_BIN"]
 SCENES = os.path.join(os.environ["FLEXDIE_SOURCE"], "tests", "integration", "scenes")

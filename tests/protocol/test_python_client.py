@@ -28,7 +28,7 @@ from flexdie.participant import Kind
 SOURCE = os.environ.get("FLEXDIE_SOURCE",
                         os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
 N, M = 2, 3  # interface DOFs and points of the test participant
-V = fp.PROTOCOL_VERSION  # 4
+V = fp.PROTOCOL_VERSION  # 5
 
 
 def test_geometry():
@@ -450,6 +450,17 @@ class OwnMessages(ClientTest):
         self.assertIn("message from 'left' at increment 1: condensed.g[1] is not finite (nan)",
                       str(caught.exception))
 
+    def test_a_negative_surface_thickness(self):
+        client = self.first_request()
+        geometry = fp.geometry([(3.0, 0.0), (3.5, 0.0), (4.0, 0.0)],
+                               fp.sparse((2 * M, N), [0, 2, 2, 4], [0, 0, 1, 1],
+                                         [1.0, 0.5, 0.5, 1.0]),
+                               surfaces=[("end", range(M), +1, -0.5)])
+        with self.assertRaises(fp.ProtocolError) as caught:
+            client.reply(fp.condensed(np.eye(N), [0.0, 0.0], geometry))
+        self.assertIn("condensed.geometry.surfaces['end'].thickness = -0.5 must be finite and >= 0",
+                      str(caught.exception))
+
     def test_a_wrong_size_of_s(self):
         client = self.first_request()
         with self.assertRaises(fp.ProtocolError) as caught:
@@ -507,6 +518,9 @@ class Builders(unittest.TestCase):
         self.assertEqual(list(g.points), [1.0, 2.0])
         self.assertEqual((g.g.rows, g.g.cols, list(g.g.values)), (2, 1, [1.0]))
         self.assertEqual((g.surfaces[0].name, g.surfaces[0].outward_side), ("end", -1))
+        self.assertEqual(g.surfaces[0].thickness, 0.0)  # a bulk body unless told
+        thin = fp.geometry([(1.0, 2.0)], [[1.0], [0.0]], surfaces=[("face", [0], 1, 0.8)])
+        self.assertEqual(thin.surfaces[0].thickness, 0.8)
 
 
 class SceneAndCommandLine(unittest.TestCase):
