@@ -60,10 +60,17 @@ std::string substitute(std::string text, const std::string& bin) {
   return text;
 }
 
-std::vector<std::string> commandOf(const ParticipantLaunch& p, const std::string& bin) {
+// The participant's argv (proto/participant.proto, Participant.command): {bin}/flexdie-<role>
+// without a command; {bin}, {source} and {python} replaced; a program path with a '/' that is not
+// absolute taken relative to the scene file's folder (a bare name is looked up in PATH).
+std::vector<std::string> commandOf(const ParticipantLaunch& p, const std::string& bin,
+                                   const std::string& scene_file) {
   std::vector<std::string> argv;
   if (p.command.empty()) argv.push_back(bin + "/flexdie-" + p.role);
   for (const auto& a : p.command) argv.push_back(substitute(a, bin));
+  const fs::path program = argv.front();
+  if (program.is_relative() && argv.front().find('/') != std::string::npos)
+    argv.front() = (fs::absolute(scene_file).parent_path() / program).lexically_normal().string();
   return argv;
 }
 
@@ -117,7 +124,7 @@ int main(int argc, char** argv) {
       setenv("PYTHONPATH", (fs::path(bin).parent_path() / "python").c_str(), 1);
       std::ofstream pids(folder + "/participants.pid");
       for (const auto& p : scene.participants) {
-        auto argv_p = commandOf(p, bin);
+        auto argv_p = commandOf(p, bin, options.at("scene"));
         for (const char* a : {"--connect", hub->endpoint().c_str(), "--scene",
                               options.at("scene").c_str(), "--role", p.role.c_str(), "--run-id",
                               coupler_options.run_id.c_str()})

@@ -32,7 +32,7 @@
 #include <string>
 #include <vector>
 
-#include "base/SceneParameters.hpp"
+#include "base/DieParameters.hpp"
 #include "die_efgm/BackgroundCellQuadrature.hpp"
 #include "die_efgm/HypoelasticJaumann.hpp"
 #include "die_efgm/MlsShapeFunctions.hpp"

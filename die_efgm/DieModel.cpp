@@ -23,10 +23,7 @@ DieMaterial materialOf(const DieParameters& die) {
   return m;
 }
 
-const DieParameters& dieOf(const SceneParameters& scene) {
-  if (!scene.die)
-    throw UserError("scene '" + scene.name + "' has no die, but flexdie-die runs one");
-  const DieParameters& die = *scene.die;
+const DieParameters& checked(const DieParameters& die) {
   if (!(die.radius > 0) || !(die.height > 0)) throw UserError("die radius and height must be > 0");
   if (!(die.boundary_penalty_factor >= 1.0))
     throw UserError("die boundary_penalty_factor must be >= 1");
@@ -46,8 +43,8 @@ double polygonVolume(const std::vector<Eigen::Vector2d>& ring) {
 
 }  // namespace
 
-DieModel::DieModel(const SceneParameters& scene)
-    : parameters_(dieOf(scene)), write_vtk_(scene.output.vtk) {
+DieModel::DieModel(const DieParameters& die, const SceneParameters& scene)
+    : parameters_(checked(die)), write_vtk_(scene.output.vtk) {
   const RectangleDomain domain{0.0, parameters_.radius, 0.0, parameters_.height};
   body_ = std::make_unique<AxisymmetricEfgBody>(domain, parameters_.nodes_radial,
                                                 parameters_.nodes_axial, parameters_.meshfree,

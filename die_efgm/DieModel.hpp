@@ -31,6 +31,7 @@
 #include <optional>
 
 #include "base/CoupledParticipant.hpp"
+#include "base/DieParameters.hpp"
 #include "base/SceneParameters.hpp"
 #include "base/SparseSolver.hpp"
 #include "die_efgm/AxisymmetricEfgBody.hpp"
@@ -39,7 +40,9 @@ namespace flexdie {
 
 class DieModel final : public CoupledParticipant {
  public:
-  explicit DieModel(const SceneParameters& scene);
+  // The die body `die` (protocol/DieBlock.hpp reads it from a scene file) in the run of `scene`,
+  // of which it uses output.vtk.
+  DieModel(const DieParameters& die, const SceneParameters& scene);
   ~DieModel() override;
 
   InterfaceGeometry interfaceGeometry() const override;

@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "base/SceneParameters.hpp"
+#include "base/DieParameters.hpp"
 #include "die_efgm/CellGridNeighbourSearch.hpp"
 #include "die_efgm/NodeCloud.hpp"
 

@@ -18,7 +18,7 @@
 
 #include <Eigen/Dense>
 
-#include "base/SceneParameters.hpp"
+#include "base/DieParameters.hpp"
 
 namespace flexdie {
 

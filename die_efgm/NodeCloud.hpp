@@ -11,7 +11,7 @@
 #include <Eigen/Dense>
 #include <vector>
 
-#include "base/SceneParameters.hpp"
+#include "base/DieParameters.hpp"
 
 namespace flexdie {
 

@@ -56,6 +56,11 @@ int runParticipantProcess(int argc, char** argv, const std::string& program,
     if (options.count("role")) role = options.at("role");
     const SceneParameters scene = loadScene(options.at("scene"));
     const double timeout = options.count("timeout") ? secondsOption("timeout", options.at("timeout")) : 0.0;
+    bool listed = false;
+    for (const auto& p : scene.participants) listed = listed || p.role == role;
+    if (!listed)
+      throw UserError("scene '" + scene.source_file + "' has no participant with role '" + role +
+                      "'" + (role.empty() ? " (pass --role)" : ""));
     auto participant = make(scene, role);
     ZmqChannel channel(options.at("connect"), role);
     client = std::make_unique<ParticipantClient>(

@@ -21,7 +21,7 @@
 
 #include <Eigen/Dense>
 
-#include "base/SceneParameters.hpp"
+#include "base/SheetParameters.hpp"
 #include "sheet_fem/SwiftHardening.hpp"
 
 namespace flexdie {

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "base/CoupledParticipant.hpp"
-#include "base/SceneParameters.hpp"
+#include "base/SheetParameters.hpp"
 #include "base/GaussLegendreRule.hpp"
 #include "sheet_fem/J2PlaneStressPlasticity.hpp"
 #include "sheet_fem/MindlinShellElement.hpp"

@@ -20,13 +20,8 @@ namespace {
 constexpr int kDofs = SheetBody::kDofsPerNode;
 const char* const kDofLabel[kDofs] = {"u_r", "u_z", "rotation"};
 
-const SheetParameters& requireSheet(const SceneParameters& scene) {
-  if (!scene.sheet) throw UserError("scene '" + scene.name + "' has no sheet");
-  return *scene.sheet;
-}
-
-FollowerPressureControl controlOf(const SceneParameters& scene) {
-  const FollowerPressureControl own = requireSheet(scene).pressure_control;
+FollowerPressureControl controlOf(const SheetParameters& sheet, const SceneParameters& scene) {
+  const FollowerPressureControl own = sheet.pressure_control;
   if (own != FollowerPressureControl::None) return own;
   if (scene.loading.control == LoadControl::Pressure) return FollowerPressureControl::Pressure;
   if (scene.loading.control == LoadControl::PoleRise) return FollowerPressureControl::PoleRise;
@@ -41,8 +36,8 @@ std::string formatNumber(double v) {
 
 }  // namespace
 
-SheetModel::SheetModel(const SceneParameters& scene)
-    : p_(requireSheet(scene)), body_(p_), control_(controlOf(scene)), write_vtk_(scene.output.vtk) {
+SheetModel::SheetModel(const SheetParameters& sheet, const SceneParameters& scene)
+    : p_(sheet), body_(p_), control_(controlOf(sheet, scene)), write_vtk_(scene.output.vtk) {
   interface_force_ = Eigen::VectorXd::Zero(body_.dofCount());
   buildDofMap();
 }

@@ -27,6 +27,7 @@
 
 #include "base/CoupledParticipant.hpp"
 #include "base/SceneParameters.hpp"
+#include "base/SheetParameters.hpp"
 #include "sheet_fem/SchurCondensation.hpp"
 #include "sheet_fem/SheetBody.hpp"
 
@@ -34,7 +35,10 @@ namespace flexdie {
 
 class SheetModel : public CoupledParticipant {
  public:
-  explicit SheetModel(const SceneParameters& scene);
+  // The sheet body `sheet` (protocol/SheetBlock.hpp reads it from a scene file) in the run of
+  // `scene`, of which it uses the load's control (PRESSURE and POLE_RISE switch the fluid
+  // pressure on) and output.vtk.
+  SheetModel(const SheetParameters& sheet, const SceneParameters& scene);
 
   InterfaceGeometry interfaceGeometry() const override;
   CondensedSystem condense(const IncrementLoad& load) override;

@@ -2,7 +2,7 @@
 // A pure function object of the equivalent plastic strain epsp; no state.
 #pragma once
 
-#include "base/SceneParameters.hpp"
+#include "base/SheetParameters.hpp"
 
 namespace flexdie {
 

@@ -37,12 +37,36 @@ import time
 
 from google.protobuf import text_format
 
+import die_pb2
 import scene_pb2
+import sheet_pb2
 
 
 def fail(msg):
     sys.stderr.write("flexdie-reference: error: %s\n" % msg)
     sys.exit(2)
+
+
+def load_scene(path):
+    """The scene file as a scene_pb2.Scene; a body of a type not imported here is skipped."""
+    scene = scene_pb2.Scene()
+    with open(path) as f:
+        text_format.Parse(f.read(), scene, allow_unknown_extension=True)
+    return scene
+
+
+def body(scene, role, extension):
+    """The body `extension` (e.g. die_pb2.die) of the participant `role`, or None."""
+    for p in scene.participant:
+        if p.role == role and p.HasExtension(extension):
+            return p.Extensions[extension]
+    return None
+
+
+def bodies(scene):
+    """The die and the sheet of a scene: the participants "die" with [flexdie.die.die] and
+    "sheet" with [flexdie.sheet.sheet]."""
+    return body(scene, "die", die_pb2.die), body(scene, "sheet", sheet_pb2.sheet)
 
 
 class Mesh:
@@ -166,17 +190,18 @@ def die_material(die):
 def default_stroke(scene):
     """Piston stroke that displaces the dome's volume (spherical cap over the free span)
     times 1.3; the run is cut at the scene's final h afterwards."""
-    a = scene.sheet.blank_radius
+    die, sheet = bodies(scene)
+    a = sheet.blank_radius
     for tool in scene.rigid_tool:
         a = min(a, min(p[0] for p in tool_polyline(tool)))
     h = scene.end.bulge_height or 30.0
     cap = math.pi * h * (3 * a * a + h * h) / 6.0
-    return 1.3 * cap / (math.pi * scene.die.radius ** 2)
+    return 1.3 * cap / (math.pi * die.radius ** 2)
 
 
 def write_deck(scene, args, path):
     m = Mesh()
-    die, sheet = scene.die, scene.sheet
+    die, sheet = bodies(scene)
     R, H = die.radius, die.height
     nr, nz = args.die_elements or (2 * (die.nodes_radial - 1), 2 * (die.nodes_axial - 1))
     die_grid, die_flip = m.block("DIE", nr, nz, lambda u, v: (R * u, H * v))
@@ -357,8 +382,9 @@ def sheet_state(mesh, grid, disp, t0):
 
 
 def extract(scene, mesh, grid, results):
-    t0 = scene.sheet.thickness
-    z_mid0 = scene.sheet.mid_surface_z
+    sheet = bodies(scene)[1]
+    t0 = sheet.thickness
+    z_mid0 = sheet.mid_surface_z
     history = []
     states = []
     for time_, res in results.items():
@@ -392,14 +418,13 @@ def main():
     args = ap.parse_args()
     if args.through < 4:
         fail("--through must be >= 4 (at least 4 elements through the thickness)")
-    scene = scene_pb2.Scene()
     try:
-        with open(args.scene) as f:
-            text_format.Parse(f.read(), scene)
+        scene = load_scene(args.scene)
     except (OSError, text_format.ParseError) as e:
         fail("%s: %s" % (args.scene, e))
-    if not scene.HasField("die") or not scene.HasField("sheet"):
-        fail("%s: a reference needs a scene with a sheet and a die" % args.scene)
+    if None in bodies(scene):
+        fail("%s: a reference needs a scene with a sheet and a die (participants \"sheet\" with "
+             "[flexdie.sheet.sheet] and \"die\" with [flexdie.die.die])" % args.scene)
     outdir = args.output or os.path.join("out", scene.name, "reference")
     os.makedirs(outdir, exist_ok=True)
     deck = os.path.join(outdir, "ref.inp")

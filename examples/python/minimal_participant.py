@@ -2,20 +2,23 @@
 """A minimal flexdie participant on the Python client: one linear spring of stiffness k
 [N/mm] between a fixed anchor and one interface DOF u (along x).
 
-Its scene block is a spring_chain block, of which it reads role, x0 (where the spring's free
-end sits) and stiffness. S = [k], g = [0]: the spring is loaded only through the interface.
+Its body is a spring-chain body, `[flexdie.stand_in.spring_chain] { ... }`, of which it reads
+x0 (where the spring's free end sits) and stiffness. S = [k], g = [0]: the spring is loaded
+only through the interface.
 One interface point (x0 + u, 0) with G = [[1], [0]], surface "end". Output tag T: the file
 <output folder>/<role>_<T>.csv with the header "x,u".
 Run by the coupler: PROGRAM --connect ENDPOINT --scene FILE --role ROLE --run-id ID.
 """
 import sys
 
+import spring_chain_pb2
 from flexdie import participant as fp
 from flexdie.participant import Kind
 
 
 def main(client, options):
-    block = fp.scene_block(options.scene, "spring_chain", options.role)
+    block = fp.body(options.scene, options.role, spring_chain_pb2.spring_chain,
+                    options.scene_file)
     k = fp.value(block, "stiffness", 100.0)
     x0 = fp.value(block, "x0", 0.0)
     u = du = 0.0

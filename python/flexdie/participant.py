@@ -24,8 +24,12 @@ participant's main function with the standard command line (`--connect ENDPOINT 
 --role ROLE [--run-id ID] [--timeout S]`), the scene file and the error handling: any
 exception sends Abort with a reason naming the role and the increment, and the process exits 1.
 
-Needs pyzmq, protobuf, numpy and the generated `coupling_pb2`, `scene_pb2` on PYTHONPATH
-(`<build>/python`, where the build also copies this package).
+A participant reads its own body from the scene with `body(scene, role, extension)`, e.g.
+`body(options.scene, options.role, spring_chain_pb2.spring_chain)`.
+
+Needs pyzmq, protobuf, numpy and the generated `coupling_pb2`, `scene_pb2`, `participant_pb2`
+(and the bodies' modules, e.g. `spring_chain_pb2`) on PYTHONPATH (`<build>/python`, where the
+build also copies this package).
 """
 
 import argparse
@@ -760,8 +764,11 @@ def correction(residual_norm, g=None, geometry=None, S=None, symmetric=False, di
 # --------------------------------------------------------------------------------------
 
 def load_scene(path):
-    """The scene file (text format of flexdie.scene.Scene) as a scene_pb2.Scene; a mistyped
-    field raises Error "FILE:LINE:COLUMN: ..."."""
+    """The scene file (text format of flexdie.scene.Scene) as a scene_pb2.Scene. A participant's
+    body of a type whose bindings are not imported (an unknown extension of
+    flexdie.scene.Participant) is skipped; a body whose module is imported (e.g. `import
+    spring_chain_pb2` before run()) is parsed, strictly. A mistyped field raises Error
+    "FILE:LINE:COLUMN: ..."."""
     try:
         with open(path, encoding="utf-8") as handle:
             text = handle.read()
@@ -769,7 +776,7 @@ def load_scene(path):
         raise Error(f"cannot read the scene file {path}: {exc.strerror}") from None
     scene = scene_pb2.Scene()
     try:
-        text_format.Parse(text, scene)
+        text_format.Parse(text, scene, allow_unknown_extension=True)
     except text_format.ParseError as exc:
         where = f"{path}:{exc.GetLine()}:{exc.GetColumn()}" if exc.GetLine() else path
         message = str(exc).split(" : ", 1)[-1]
@@ -777,15 +784,25 @@ def load_scene(path):
     return scene
 
 
-def scene_block(scene, field, role):
-    """The block of the repeated scene field `field` (e.g. "spring_chain") whose role is
-    `role`; an Error when there is none or more than one."""
-    blocks = [b for b in getattr(scene, field) if b.role == role]
-    if not blocks:
-        raise Error(f"the scene has no {field} block with role '{role}'")
-    if len(blocks) > 1:
-        raise Error(f"the scene has {len(blocks)} {field} blocks with role '{role}'")
-    return blocks[0]
+def body(scene, role, extension, source="the scene"):
+    """The body of the participant `role`: its extension `extension` of
+    flexdie.scene.Participant (e.g. spring_chain_pb2.spring_chain), a message of the body's own
+    type; fields not set read as their defaults (value() tells them apart). An Error naming the
+    role, the block to write (`[flexdie.stand_in.spring_chain] { ... }`) and `source` (the scene
+    file's name) when the scene has no such participant or it has no such body."""
+    found = [p for p in scene.participant if p.role == role]
+    if not found:
+        raise Error(f"{source}: the scene has no participant with role '{role}' "
+                    f"(participant {{ role: \"{role}\" ... }})")
+    if len(found) > 1:
+        raise Error(f"{source}: the scene has {len(found)} participants with role '{role}'")
+    participant = found[0]
+    if not participant.HasExtension(extension):
+        held = [f"[{f.full_name}]" for f, _ in participant.ListFields() if f.is_extension]
+        raise Error(f"{source}: participant '{role}' has no body [{extension.full_name}] "
+                    f"{{ ... }}; write it in the participant's block"
+                    + (f" (it holds {', '.join(held)})" if held else ""))
+    return participant.Extensions[extension]
 
 
 def value(block, field, default):
@@ -816,7 +833,7 @@ def parse_command_line(argv=None, program=None, description=None):
     parser.add_argument("--scene", required=True, metavar="FILE", dest="scene_file",
                         help="the scene (text format of flexdie.scene.Scene, proto/scene.proto)")
     parser.add_argument("--role", required=True, metavar="ROLE",
-                        help="this participant's role, a block of the scene")
+                        help="this participant's role, one of the scene's participant blocks")
     parser.add_argument("--run-id", default=None, metavar="ID",
                         help="the run id sent in Hello; the coupler's must match (default: "
                              "the scene's name)")
@@ -827,9 +844,10 @@ def parse_command_line(argv=None, program=None, description=None):
 
 
 def run(main, program=None, argv=None, description=None):
-    """Runs a participant: parses the command line, reads the scene, makes the Client and
-    calls main(client, options), where options has connect, scene_file, scene (the parsed
-    scene_pb2.Scene), role, run_id (default the scene's name) and timeout; the client waits
+    """Runs a participant: parses the command line, reads the scene (the role must be one of its
+    participants), makes the Client and calls main(client, options), where options has connect,
+    scene_file, scene (the parsed scene_pb2.Scene; body() gives the participant's own block),
+    role, run_id (default the scene's name) and timeout; the client waits
     for the Welcome up to the scene's numerics.handshake_timeout_s (default 30). Returns the exit
     status: 0 once main returns after Finish; 1 on any exception (after sending Abort with a
     reason naming the role and the increment, when the coupler was greeted), on an Abort from
@@ -850,6 +868,9 @@ def run(main, program=None, argv=None, description=None):
 
     try:
         options.scene = load_scene(options.scene_file)
+        if options.role not in [p.role for p in options.scene.participant]:
+            raise Error(f"{options.scene_file}: the scene has no participant with role "
+                        f"'{options.role}'")
         if options.run_id is None:
             options.run_id = options.scene.name
         handshake_timeout = value(options.scene.numerics, "handshake_timeout_s",

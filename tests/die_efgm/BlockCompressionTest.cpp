@@ -26,9 +26,9 @@ namespace {
 
 constexpr double kRadius = 10.0, kHeight = 10.0, kStretch = 0.6;
 
-SceneParameters blockScene(bool confined, bool mooney_rivlin,
-                           DieIntegration integration = DieIntegration::BackgroundCells) {
-  SceneParameters scene;
+test::DieScene blockScene(bool confined, bool mooney_rivlin,
+                          DieIntegration integration = DieIntegration::BackgroundCells) {
+  test::DieScene scene;
   scene.name = "block";
   DieParameters die;
   die.radius = kRadius;
@@ -116,7 +116,7 @@ double closedForm(bool confined, bool mooney_rivlin, double stretch = kStretch) 
 
 void checkBlock(bool confined, bool mooney_rivlin,
                 DieIntegration integration = DieIntegration::BackgroundCells) {
-  DieModel die(blockScene(confined, mooney_rivlin, integration));
+  DieModel die = test::dieModel(blockScene(confined, mooney_rivlin, integration));
   int increments = 0;
   const double force = compress(die, {1.0 - kStretch}, &increments).back();
   const double reference = closedForm(confined, mooney_rivlin);
@@ -165,9 +165,10 @@ TEST(BlockCompression, HypoelasticVersusMooneyRivlinCurve) {
   const double E = 9 * kappa * G / (3 * kappa + G),
                nu = (3 * kappa - 2 * G) / (2 * (3 * kappa + G));
   const std::vector<double> strains = {0.05, 0.1, 0.2, 0.3, 0.4};
-  SceneParameters hypo_scene = blockScene(false, false);
-  hypo_scene.die->hypoelastic = HypoelasticMaterial{E, nu};
-  DieModel hypo(hypo_scene), mr(blockScene(false, true));
+  test::DieScene hypo_scene = blockScene(false, false);
+  hypo_scene.die.hypoelastic = HypoelasticMaterial{E, nu};
+  DieModel hypo = test::dieModel(hypo_scene);
+  DieModel mr = test::dieModel(blockScene(false, true));
   int increments = 0;
   const std::vector<double> hypo_forces = compress(hypo, strains, &increments);
   const std::vector<double> mr_forces = compress(mr, strains, &increments);

@@ -10,13 +10,14 @@
 #include "base/SparseSolver.hpp"
 #include "die_efgm/BackgroundCellQuadrature.hpp"
 #include "die_efgm/DieModel.hpp"
+#include "protocol/DieBlock.hpp"
 #include "protocol/SceneLoader.hpp"
 #include "tests/die_efgm/DieTestScenes.hpp"
 
 namespace flexdie {
 namespace {
 
-SceneParameters sceneA(int nr, int nz) {
+test::DieScene sceneA(int nr, int nz) {
   return test::sceneADie(nr, nz);
 }
 
@@ -104,7 +105,7 @@ void RecoveryAndUpdate(benchmark::State& state) {
 }
 
 void WholeIncrement(benchmark::State& state) {
-  DieModel die(sceneA(radial(state), axial(state)));
+  DieModel die = test::dieModel(sceneA(radial(state), axial(state)));
   long k = 0;
   for (auto _ : state) {
     IncrementLoad load;
@@ -127,7 +128,9 @@ void WholeIncrement(benchmark::State& state) {
 // K', factorisation, the interface compliance), a plate answer, recover, commit. The coupled
 // run's die takes more per increment (two equilibrium corrections on some; run.json phases).
 struct SceneADie {
-  SceneADie() : die(loadScene(FLEXDIE_SOURCE_DIR "/cases/al1060_elastic_die.textproto")) {
+  static constexpr const char* kScene = FLEXDIE_SOURCE_DIR "/cases/al1060_elastic_die.textproto";
+  SceneADie()
+      : die(readDieBlock(kScene, "die"), loadScene(kScene)) {
     for (int k = 0; k < 40; ++k) step(0.05);
   }
   void step(double stroke) {

@@ -25,7 +25,7 @@ namespace flexdie {
 namespace {
 
 using test::plateAnswer;
-SceneParameters sceneA(int nr = 24, int nz = 19) {
+test::DieScene sceneA(int nr = 24, int nz = 19) {
   return test::sceneADie(nr, nz);
 }
 
@@ -52,10 +52,10 @@ TEST(DieModel, CondensationThenRecoveryReproducesTheFullSolve) {
   // The top face alone, and with the wall-face points less than 10 mm below the top corner.
   for (const auto& [perturbation, wall_depth] :
        {std::pair{0.0, 0.0}, std::pair{0.3, 0.0}, std::pair{0.0, 10.0}, std::pair{0.3, 10.0}}) {
-    SceneParameters scene = sceneA(12, 10);
-    scene.die->perturbation.fraction = perturbation;
-    scene.die->wall_surface_depth = wall_depth;
-    DieModel die(scene);
+    test::DieScene scene = sceneA(12, 10);
+    scene.die.perturbation.fraction = perturbation;
+    scene.die.wall_surface_depth = wall_depth;
+    DieModel die = test::dieModel(scene);
     advance(die, 5, 0.2);  // a stressed, deformed state
     IncrementLoad load;
     load.increment = 6;
@@ -108,14 +108,15 @@ TEST(DieModel, CondensationThenRecoveryReproducesTheFullSolve) {
 TEST(DieModel, InterfaceShiftLeavesTheCondensedSystemUnchanged) {
   for (const DieIntegration integration :
        {DieIntegration::BackgroundCells, DieIntegration::StabilizedNodal}) {
-    SceneParameters plain = sceneA(12, 10);
-    plain.die->meshfree.integration = integration;
-    plain.die->meshfree.nodal_stabilization = 1.5;
-    SceneParameters shifted = plain;
-    plain.die->interface_shift = 0.0;
-    shifted.die->interface_shift = 1.0;
-    plain.die->wall_surface_depth = shifted.die->wall_surface_depth = 10.0;
-    DieModel a(plain), b(shifted);
+    test::DieScene plain = sceneA(12, 10);
+    plain.die.meshfree.integration = integration;
+    plain.die.meshfree.nodal_stabilization = 1.5;
+    test::DieScene shifted = plain;
+    plain.die.interface_shift = 0.0;
+    shifted.die.interface_shift = 1.0;
+    plain.die.wall_surface_depth = shifted.die.wall_surface_depth = 10.0;
+    DieModel a = test::dieModel(plain);
+    DieModel b = test::dieModel(shifted);
     for (int k = 1; k <= 6; ++k) {
       IncrementLoad load;
       load.increment = k;
@@ -171,11 +172,11 @@ TEST(DieModel, InterfaceShiftLeavesTheCondensedSystemUnchanged) {
 // residual below 1e-8 of |f|: round-off of the least-squares fit at cond(K) ~ 1e8 times the
 // solve's 1e-16). A new tangent changes S (the die stiffens under pressure): above 1e-6.
 TEST(DieModel, TangentReuseKeepsTheCondensationExactForTheLaggedTangent) {
-  SceneParameters scene = sceneA(12, 10);
-  scene.die->meshfree.integration = DieIntegration::StabilizedNodal;
-  scene.die->meshfree.nodal_stabilization = 1.5;
-  scene.die->tangent_reuse = 2;
-  DieModel die(scene);
+  test::DieScene scene = sceneA(12, 10);
+  scene.die.meshfree.integration = DieIntegration::StabilizedNodal;
+  scene.die.meshfree.nodal_stabilization = 1.5;
+  scene.die.tangent_reuse = 2;
+  DieModel die = test::dieModel(scene);
   Eigen::MatrixXd last_new_S;
   for (int k = 1; k <= 7; ++k) {
     IncrementLoad load;
@@ -211,11 +212,12 @@ TEST(DieModel, TangentReuseKeepsTheCondensationExactForTheLaggedTangent) {
 // must agree bitwise (same tangent decision, same state), on increments that reuse the tangent
 // and on those that assemble a new one (tangent_reuse 2: a new one every third increment).
 TEST(DieModel, CondensingAgainAfterAnUndoneIterationEqualsCondensingOnce) {
-  SceneParameters scene = sceneA(12, 10);
-  scene.die->meshfree.integration = DieIntegration::StabilizedNodal;
-  scene.die->meshfree.nodal_stabilization = 1.5;
-  scene.die->tangent_reuse = 2;
-  DieModel ahead(scene), once(scene);
+  test::DieScene scene = sceneA(12, 10);
+  scene.die.meshfree.integration = DieIntegration::StabilizedNodal;
+  scene.die.meshfree.nodal_stabilization = 1.5;
+  scene.die.tangent_reuse = 2;
+  DieModel ahead = test::dieModel(scene);
+  DieModel once = test::dieModel(scene);
   IncrementLoad load;
   load.stroke_increment = 0.2;
   load.increment = 1;
@@ -242,7 +244,7 @@ TEST(DieModel, CondensingAgainAfterAnUndoneIterationEqualsCondensingOnce) {
 }
 
 TEST(DieModel, SceneAInterfaceSummaryAndOutput) {
-  DieModel die(sceneA());
+  DieModel die = test::dieModel(sceneA());
   const InterfaceGeometry g = die.interfaceGeometry();
   ASSERT_EQ(g.points.cols(), 24);
   EXPECT_EQ(g.surfaces.at(0).name, "top");
@@ -280,9 +282,9 @@ TEST(DieModel, SceneAInterfaceSummaryAndOutput) {
 // top face only. Scene A's cloud: spacing 40/18 = 2.22 mm, so a depth of 10 mm takes the nodes
 // at z = 37.8, 35.6, 33.3 and 31.1 (depths 2.2 to 8.9).
 TEST(DieModel, WallSurfaceFollowsTheTopFace) {
-  SceneParameters scene = sceneA();
-  scene.die->wall_surface_depth = 10.0;
-  DieModel die(scene);
+  test::DieScene scene = sceneA();
+  scene.die.wall_surface_depth = 10.0;
+  DieModel die = test::dieModel(scene);
   const InterfaceGeometry g = die.interfaceGeometry();
   ASSERT_EQ(g.points.cols(), 24 + 4);
   ASSERT_EQ(g.surfaces.size(), 2u);
@@ -304,24 +306,24 @@ TEST(DieModel, WallSurfaceFollowsTheTopFace) {
 // finite state, positive piston force, and the die in equilibrium (piston force = plate force,
 // 1 %).
 TEST(DieModel, SceneBAndHardVariantsRunCleanly) {
-  std::vector<std::pair<std::string, SceneParameters>> cases;
-  SceneParameters b = sceneA(26, 21);
-  b.die->radius = 45.0;
-  b.die->hypoelastic.reset();
-  b.die->mooney_rivlin = MooneyRivlinMaterial{4.0, 1.0, 2000.0};
+  std::vector<std::pair<std::string, test::DieScene>> cases;
+  test::DieScene b = sceneA(26, 21);
+  b.die.radius = 45.0;
+  b.die.hypoelastic.reset();
+  b.die.mooney_rivlin = MooneyRivlinMaterial{4.0, 1.0, 2000.0};
   cases.emplace_back("scene B", b);
-  SceneParameters h1 = sceneA();
-  h1.die->hypoelastic->nu = 0.4999;
+  test::DieScene h1 = sceneA();
+  h1.die.hypoelastic->nu = 0.4999;
   cases.emplace_back("H1 nu 0.4999", h1);
-  SceneParameters h4 = sceneA();
-  h4.die->perturbation.fraction = 0.3;
-  h4.die->perturbation.seed = 2026;
+  test::DieScene h4 = sceneA();
+  h4.die.perturbation.fraction = 0.3;
+  h4.die.perturbation.seed = 2026;
   cases.emplace_back("H4 30 % perturbation", h4);
-  SceneParameters h5 = sceneA();
-  h5.die->hypoelastic->E = 1.0;
+  test::DieScene h5 = sceneA();
+  h5.die.hypoelastic->E = 1.0;
   cases.emplace_back("H5 E = 1", h5);
   for (auto& [name, scene] : cases) {
-    DieModel die(scene);
+    DieModel die = test::dieModel(scene);
     advance(die, 5, 0.1);
     const Summary s = die.summary();
     std::printf(
@@ -337,7 +339,8 @@ TEST(DieModel, SceneBAndHardVariantsRunCleanly) {
 
 // Scene A's die after condensing and recovering its first trial (stroke 1, a stiff plate on top).
 std::unique_ptr<DieModel> dieWithFirstTrial(Recovery* recovery) {
-  auto die = std::make_unique<DieModel>(sceneA());
+  const test::DieScene scene = sceneA();
+  auto die = std::make_unique<DieModel>(scene.die, scene);
   IncrementLoad load;
   load.increment = 1;
   load.stroke_increment = 1.0;
@@ -391,10 +394,10 @@ TEST(DieModel, CellMeanStrainIncrementIsNeverLargerThanThePointMaximum) {
 // A cloud too sparse for its supports stops at construction (increment 0) with the neighbour
 // count in the message, never with a wrong answer.
 TEST(DieModel, TooSmallSupportsStopWithADiagnostic) {
-  SceneParameters scene = sceneA();
-  scene.die->meshfree.dilation = 1.0;
+  test::DieScene scene = sceneA();
+  scene.die.meshfree.dilation = 1.0;
   try {
-    DieModel die(scene);
+    DieModel die = test::dieModel(scene);
     FAIL() << "expected NumericalBreakdown";
   } catch (const NumericalBreakdown& e) {
     const std::string what = e.what();
@@ -403,12 +406,12 @@ TEST(DieModel, TooSmallSupportsStopWithADiagnostic) {
   }
 }
 
-TEST(DieModel, MissingDieIsAUserError) {
-  SceneParameters scene;
-  EXPECT_THROW({ DieModel die(scene); }, UserError);
+TEST(DieModel, AnInvalidDieIsAUserError) {
+  test::DieScene scene;  // no geometry, no material
+  EXPECT_THROW({ DieModel die = test::dieModel(scene); }, UserError);
   scene = sceneA();
-  scene.die->mooney_rivlin = MooneyRivlinMaterial{4.0, 1.0, 2000.0};  // two materials
-  EXPECT_THROW({ DieModel die(scene); }, UserError);
+  scene.die.mooney_rivlin = MooneyRivlinMaterial{4.0, 1.0, 2000.0};  // two materials
+  EXPECT_THROW({ DieModel die = test::dieModel(scene); }, UserError);
 }
 
 // Output with background cells of 2 nodal intervals (meshfree cell_intervals = 2): each node's
@@ -416,9 +419,9 @@ TEST(DieModel, MissingDieIsAUserError) {
 // diagonal, 1e-9 MPa). Before the fix the output searched a one-interval cell grid, found no
 // point in most cells and read points[-1] (garbage, or a segmentation fault at h = 19.5).
 TEST(DieModel, OutputTakesEachNodesStressFromAPointOfItsOwnCell) {
-  SceneParameters scene = sceneA(13, 11);
-  scene.die->meshfree.cell_intervals = 2;
-  DieModel die(scene);
+  test::DieScene scene = sceneA(13, 11);
+  scene.die.meshfree.cell_intervals = 2;
+  DieModel die = test::dieModel(scene);
   advance(die, 5, 0.2);
   const std::string folder = std::filesystem::temp_directory_path() / "flexdie_die_cells2";
   std::filesystem::create_directories(folder);

@@ -2,13 +2,24 @@
 #pragma once
 
 #include "base/CoupledParticipant.hpp"
+#include "base/DieParameters.hpp"
 #include "base/SceneParameters.hpp"
+#include "die_efgm/DieModel.hpp"
 
 namespace flexdie::test {
 
+// A die body and the coupler's part of its scene (the outputs).
+struct DieScene : SceneParameters {
+  DieParameters die;
+};
+
+inline DieModel dieModel(const DieScene& scene) {
+  return DieModel(scene.die, scene);
+}
+
 // Scene A's die (../shared/SCENES.md): r in [0, 50], z in [0, 40], E = 10, nu = 0.49.
-inline SceneParameters sceneADie(int nodes_radial = 24, int nodes_axial = 19) {
-  SceneParameters scene;
+inline DieScene sceneADie(int nodes_radial = 24, int nodes_axial = 19) {
+  DieScene scene;
   scene.name = "al1060_elastic_die";
   DieParameters die;
   die.radius = 50.0;

@@ -16,7 +16,9 @@
 #include "base/ProcessMemory.hpp"
 #include "coupler/InProcessRun.hpp"
 #include "die_efgm/DieModel.hpp"
+#include "protocol/DieBlock.hpp"
 #include "protocol/SceneLoader.hpp"
+#include "protocol/SheetBlock.hpp"
 #include "sheet_fem/SheetModel.hpp"
 
 namespace {
@@ -38,8 +40,8 @@ void inProcess(benchmark::State& state, flexdie::InProcessTransport transport) {
   const flexdie::SceneParameters scene = flexdie::loadScene(scenePath());
   long increments = 0;
   for (auto _ : state) {
-    flexdie::SheetModel sheet(scene);
-    flexdie::DieModel die(scene);
+    flexdie::SheetModel sheet(flexdie::readSheetBlock(scene.source_file, "sheet"), scene);
+    flexdie::DieModel die(flexdie::readDieBlock(scene.source_file, "die"), scene);
     increments = flexdie::runInProcess(scene, {{"sheet", &sheet}, {"die", &die}}, transport,
                                        scratch("inprocess"));
   }

@@ -26,7 +26,9 @@
 #include "coupler/NodeToSegmentContact.hpp"
 #include "coupler/RMinimumControl.hpp"
 #include "die_efgm/DieModel.hpp"
+#include "protocol/DieBlock.hpp"
 #include "protocol/SceneLoader.hpp"
+#include "protocol/SheetBlock.hpp"
 #include "sheet_fem/SheetModel.hpp"
 
 namespace flexdie {
@@ -61,8 +63,8 @@ TEST(CoupledRunIdentity, ThreeProcessesEqualTheInProcessRunOnCoarseSceneA) {
   const auto base = std::filesystem::temp_directory_path() /
                     ("flexdie_identity_" + std::to_string(::getpid()));
   const SceneParameters scene = loadScene(kScene);
-  SheetModel sheet(scene);
-  DieModel die(scene);
+  SheetModel sheet(readSheetBlock(kScene, "sheet"), scene);
+  DieModel die(readDieBlock(kScene, "die"), scene);
   const auto t0 = std::chrono::steady_clock::now();
   const long increments = runInProcess(scene, {{"sheet", &sheet}, {"die", &die}},
                                        InProcessTransport::Memory, (base / "inprocess").string());
@@ -164,8 +166,8 @@ struct IdentityRun {
 
 IdentityRun runCoarseSceneA(long max_increments, bool correct) {
   const SceneParameters scene = loadScene(kScene);
-  SheetModel sheet(scene);
-  DieModel die(scene);
+  SheetModel sheet(readSheetBlock(kScene, "sheet"), scene);
+  DieModel die(readDieBlock(kScene, "die"), scene);
   NodeToSegmentContact contact(scene);
   std::vector<Target> targets = {{"h", *scene.end.bulge_height, "", true}};
   RMinimumControl control(targets);

@@ -17,6 +17,7 @@
 #include "base/Error.hpp"
 #include "coupler/InProcessRun.hpp"
 #include "protocol/SceneLoader.hpp"
+#include "protocol/SpringChainBlock.hpp"
 #include "tests/fixtures/MonolithicSpringChains.hpp"
 #include "tests/fixtures/SpringChain.hpp"
 
@@ -96,7 +97,8 @@ ScriptedRun runScripted(long from, Script after, const std::string& folder) {
   scene.numerics.equilibrium_iterations = 2;
   ScriptedRun r;
   std::vector<std::pair<std::string, CoupledParticipant*>> participants;
-  for (const auto& c : scene.spring_chains) {
+  for (const auto& p : scene.participants) {
+    const SpringChainParameters c = readSpringChainBlock(scene.source_file, p.role);
     r.chains.push_back(
         std::make_unique<ScriptedChain>(c, r.chains.empty() ? from : 1000000, after));
     participants.emplace_back(c.role, r.chains.back().get());
@@ -200,7 +202,8 @@ TEST(EquilibriumIteration, ANextIncrementThatCannotBeCondensedStopsAfterTheHisto
   scene.numerics.equilibrium_iterations = 0;
   std::vector<std::unique_ptr<SpringChain>> chains;
   std::vector<std::pair<std::string, CoupledParticipant*>> participants;
-  for (const auto& c : scene.spring_chains) {
+  for (const auto& p : scene.participants) {
+    const SpringChainParameters c = readSpringChainBlock(scene.source_file, p.role);
     if (chains.empty())
       chains.push_back(std::make_unique<ChainThatStopsAt>(c, 7));
     else

@@ -15,6 +15,7 @@
 
 #include "coupler/InProcessRun.hpp"
 #include "protocol/SceneLoader.hpp"
+#include "protocol/SpringChainBlock.hpp"
 #include "tests/fixtures/MonolithicSpringChains.hpp"
 
 using namespace flexdie;
@@ -54,9 +55,17 @@ double relativeDifference(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
   return (a - b).norm() / b.norm();
 }
 
+// The scene's spring chains, one per participant.
+std::vector<SpringChainParameters> chainsOf(const SceneParameters& scene) {
+  std::vector<SpringChainParameters> chains;
+  for (const auto& p : scene.participants)
+    chains.push_back(readSpringChainBlock(scene.source_file, p.role));
+  return chains;
+}
+
 struct Reference {
   SceneParameters scene = loadScene(kScene);
-  MonolithicSpringChains monolithic{scene};
+  MonolithicSpringChains monolithic{scene, chainsOf(scene)};
   Reference() { monolithic.run(); }
 };
 
@@ -69,7 +78,7 @@ void expectInProcessMatches(InProcessTransport transport, const std::string& fol
   const auto& ref = reference();
   std::vector<std::unique_ptr<SpringChain>> chains;
   std::vector<std::pair<std::string, CoupledParticipant*>> participants;
-  for (const auto& c : ref.scene.spring_chains) {
+  for (const auto& c : chainsOf(ref.scene)) {
     chains.push_back(std::make_unique<SpringChain>(c));
     participants.emplace_back(c.role, chains.back().get());
   }

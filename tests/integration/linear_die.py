@@ -6,9 +6,10 @@ own (a linear body is in equilibrium with the interface forces it was given by c
 no equilibrium iterations. The coupler's interface correction alone must keep its piston force
 equal to the contact force (tests/integration/test_python_die.py).
 
-Its block is the scene's `die { }`: radius, height, nodes_radial, nodes_axial, the small-strain
-moduli of `mooney_rivlin` (G = 2 (c10 + c01), K = bulk_modulus) or `hypoelastic` (E, nu),
-container_wall, piston, wall_surface_depth, strain_increment_limit. The volumetric part is
+Its body is its participant's `[flexdie.die.die] { }` (proto/die.proto): radius, height,
+nodes_radial, nodes_axial, the small-strain moduli of `mooney_rivlin` (G = 2 (c10 + c01),
+K = bulk_modulus) or `hypoelastic` (E, nu), container_wall, piston, wall_surface_depth,
+strain_increment_limit. The volumetric part is
 integrated at one point per element (selective reduced integration, against locking at
 nu -> 0.5), the deviatoric part at 2 x 2 Gauss points; every integral is over the full ring
 (2 pi r).
@@ -18,6 +19,7 @@ import sys
 
 import numpy as np
 
+import die_pb2
 from flexdie import participant as fp
 from flexdie.participant import Kind
 
@@ -154,7 +156,7 @@ class LinearDie:
 
 
 def main(client, options):
-    die = LinearDie(options.scene.die)
+    die = LinearDie(fp.body(options.scene, options.role, die_pb2.die, options.scene_file))
     folder = client.connect(die.geometry(), software="linear_die.py 1.0")
     for request in client.requests():
         if request.kind is Kind.BEGIN_INCREMENT:

@@ -213,15 +213,18 @@ class MalformedMessages(unittest.TestCase):
 
 
 class BadSceneFiles(unittest.TestCase):
-    """A scene file with a mistyped field: a file:line:column error, from every process."""
+    """A scene file with a mistyped field in a participant's body: a file:line:column error
+    from the participant that reads the body, also when the coupler launches it; a mistyped
+    field of the coupler's own part stops the coupler before it launches anything."""
 
-    def test_coupler_names_file_line_and_column(self):
+    def test_a_launched_participant_names_file_line_and_column(self):
         path = scene("mistyped_field.textproto")
         run = subprocess.run([COUPLER, "--scene", path, "--launch", "--output",
                               tempfile.mkdtemp()], capture_output=True, text=True, timeout=30)
         self.assertNotEqual(run.returncode, 0)
-        self.assertIn(path + ":7:", run.stderr)
+        self.assertIn(path + ":8:", run.stderr)
         self.assertIn("stiffnes", run.stderr)
+        self.assertIn("participant 'left' stopped before connecting", run.stderr)
 
     def test_participant_names_file_line_and_column(self):
         path = scene("mistyped_field.textproto")
@@ -229,7 +232,37 @@ class BadSceneFiles(unittest.TestCase):
                               "--connect", "ipc:///tmp/nothing", "--role", "left"],
                              capture_output=True, text=True, timeout=30)
         self.assertEqual(run.returncode, 1)
-        self.assertIn("flexdie-spring-chain (left): error: " + path + ":7:", run.stderr)
+        self.assertIn("flexdie-spring-chain (left): error: " + path + ":8:", run.stderr)
+
+    def test_coupler_names_file_line_and_column_of_its_own_part(self):
+        folder = tempfile.mkdtemp(prefix="flexdie_bad_scene_")
+        path = os.path.join(folder, "bad.textproto")
+        with open(scene("single_chain.textproto")) as f:
+            text = f.read().replace("end { increments: 5 }", "end { incremnts: 5 }")
+        with open(path, "w") as f:
+            f.write(text)
+        line = text.splitlines().index("end { incremnts: 5 }") + 1
+        run = subprocess.run([COUPLER, "--scene", path, "--launch", "--output", folder],
+                             capture_output=True, text=True, timeout=30)
+        self.assertNotEqual(run.returncode, 0)
+        self.assertIn("%s:%d:" % (path, line), run.stderr)
+        self.assertIn("incremnts", run.stderr)
+        self.assertFalse(os.path.exists(os.path.join(folder, "participants.pid")))
+
+    def test_a_program_path_is_relative_to_the_scene_folder(self):
+        """command: ["bin/chain"] in a scene of folder F starts F/bin/chain."""
+        folder = tempfile.mkdtemp(prefix="flexdie_relative_")
+        os.makedirs(os.path.join(folder, "bin"))
+        os.symlink(os.path.join(BIN, "flexdie-spring-chain"), os.path.join(folder, "bin", "chain"))
+        path = os.path.join(folder, "relative.textproto")
+        with open(scene("single_chain.textproto")) as f:
+            text = f.read().replace('"{bin}/flexdie-spring-chain"', '"bin/chain"')
+        with open(path, "w") as f:
+            f.write(text)
+        run = subprocess.run([COUPLER, "--scene", path, "--launch", "--output",
+                              os.path.join(folder, "out")], capture_output=True, text=True,
+                             cwd=tempfile.gettempdir(), timeout=60)
+        self.assertEqual(run.returncode, 0, run.stderr)
 
     def test_a_bad_number_option_is_named(self):
         run = subprocess.run([COUPLER, "--scene", scene("single_chain.textproto"),

@@ -19,7 +19,9 @@ import unittest
 
 from google.protobuf import text_format
 
-import scene_pb2
+import die_pb2
+import sheet_pb2
+from flexdie import participant as fp
 
 BIN = os.environ["FLEXDIE_BIN"]
 CASES = os.path.join(os.environ["FLEXDIE_SOURCE"], "cases")
@@ -27,16 +29,23 @@ HARD = os.path.join(CASES, "hard")
 
 
 def load(name, folder=HARD):
-    scene = scene_pb2.Scene()
-    with open(os.path.join(folder, name + ".textproto")) as f:
-        text_format.Parse(f.read(), scene)
-    return scene
+    return fp.load_scene(os.path.join(folder, name + ".textproto"))
+
+
+def die_of(scene):
+    """The die's body (editable in place)."""
+    return fp.body(scene, "die", die_pb2.die)
+
+
+def sheet_of(scene):
+    """The sheet's body (editable in place)."""
+    return fp.body(scene, "sheet", sheet_pb2.sheet)
 
 
 def coarsen(scene, h=8.0):
     b_like = len(scene.rigid_tool) > 0
-    scene.die.nodes_radial, scene.die.nodes_axial = (13, 11) if b_like else (12, 10)
-    scene.sheet.elements = 26 if b_like else 16
+    die_of(scene).nodes_radial, die_of(scene).nodes_axial = (13, 11) if b_like else (12, 10)
+    sheet_of(scene).elements = 26 if b_like else 16
     return to_height(scene, h)
 
 
@@ -89,8 +98,8 @@ class HardCase:
     def test_penetration_stays_below_one_percent_of_t0(self):
         worst = max(float(r["contact.max_penetration"]) for r in self.rows)
         print("%s: %d increments, h = %s, max penetration %.3g %% t0"
-              % (self.name, len(self.rows), self.rows[-1]["h"], 100 * worst / self.scene.sheet.thickness))
-        self.assertLessEqual(worst, 0.01 * self.scene.sheet.thickness)
+              % (self.name, len(self.rows), self.rows[-1]["h"], 100 * worst / sheet_of(self.scene).thickness))
+        self.assertLessEqual(worst, 0.01 * sheet_of(self.scene).thickness)
 
 
 class H1DieNu0499(HardCase, unittest.TestCase):
@@ -136,9 +145,9 @@ class H6QuarterResolutionBackgroundCells(HardCase, unittest.TestCase):
 
     def prepare(self, scene):
         scene.name = "h6_quarter_resolution_background_cells"
-        scene.die.meshfree.integration = scene.die.meshfree.BACKGROUND_CELLS
-        scene.die.mooney_rivlin.volumetric = scene.die.mooney_rivlin.QUADRATIC
-        scene.die.ClearField("wall_surface_depth")
+        die_of(scene).meshfree.integration = die_of(scene).meshfree.BACKGROUND_CELLS
+        die_of(scene).mooney_rivlin.volumetric = die_of(scene).mooney_rivlin.QUADRATIC
+        die_of(scene).ClearField("wall_surface_depth")
         kept = [c for c in scene.contact if c.slave != "die.wall"]
         del scene.contact[:]
         scene.contact.extend(kept)
@@ -162,7 +171,7 @@ class H6QuarterResolutionBackgroundCells(HardCase, unittest.TestCase):
                                delta=1e-9)
         with open(os.path.join(out, "die_stop.csv")) as f:
             die = list(csv.DictReader(f))
-        self.assertEqual(len(die), self.scene.die.nodes_radial * self.scene.die.nodes_axial)
+        self.assertEqual(len(die), die_of(self.scene).nodes_radial * die_of(self.scene).nodes_axial)
 
 
 class GrazingContactAtTheStart(HardCase, unittest.TestCase):
@@ -176,7 +185,7 @@ class GrazingContactAtTheStart(HardCase, unittest.TestCase):
 
     def prepare(self, scene):
         scene.name = "grazing_contact_at_the_start"
-        scene.die.nodes_radial, scene.die.nodes_axial = 20, 16
+        die_of(scene).nodes_radial, die_of(scene).nodes_axial = 20, 16
         scene.ClearField("end")
         scene.end.increments = 40
         del scene.report.bulge_heights[:]
@@ -210,7 +219,7 @@ class PenetrationGuard(unittest.TestCase):
         self.assertNotEqual(proc.returncode, 0)
         self.assertIn("exceeds numerics.max_penetration_fraction", proc.stderr)
         self.assertRegex(proc.stderr, r"increment %s: contact penetration" % rows[-1]["increment"])
-        self.assertGreater(float(rows[-1]["contact.max_penetration"]), 0.01 * scene.sheet.thickness)
+        self.assertGreater(float(rows[-1]["contact.max_penetration"]), 0.01 * sheet_of(scene).thickness)
 
 
 if __name__ == "__main__":

@@ -1,5 +1,9 @@
 """The minimal Python participant (examples/python/minimal_participant.py) coupled with the C++
-spring chain, against the closed form of springs in series.
+spring chain, against the closed form of springs in series; and the same participant with a body
+type of its own, as a third party writes one: a .proto file outside flexdie declaring
+`[acme.spring.spring]` (extension number 50000, the private range), its bindings made by protoc
+at test time, the program given by a path relative to the scene's folder. The coupler and the
+C++ chain skip that body; the answer is the same closed form.
 
 Scene examples/python/minimal_participant.textproto: the C++ chain "left" (4 linear springs,
 k1 = 100 N/mm, node 0 driven by the stroke s), a tie kt = 50 N/mm, the Python spring k2 = 40 N/mm
@@ -13,6 +17,8 @@ Environment (set by CTest): FLEXDIE_BIN, FLEXDIE_SOURCE, PYTHONPATH.
 import csv
 import os
 import re
+import shutil
+import stat
 import subprocess
 import tempfile
 import unittest
@@ -23,6 +29,41 @@ EXAMPLE = os.path.join(SOURCE, "examples", "python", "minimal_participant.py")
 SCENE = os.path.join(SOURCE, "examples", "python", "minimal_participant.textproto")
 K1, CHAIN_SPRINGS, KT, K2 = 100.0, 4, 50.0, 40.0  # the scene's
 TOLERANCE = 1e-12
+
+# A third party's body type: its own package and extension number, flexdie's files untouched.
+ACME_PROTO = """\
+syntax = "proto2";
+package acme.spring;
+import "participant.proto";
+message Spring {
+  optional double x0 = 1;
+  optional double stiffness = 2;
+}
+extend flexdie.scene.Participant {
+  optional Spring spring = 50000;
+}
+"""
+
+# examples/python/minimal_participant.textproto with the Python spring's own body.
+ACME_SCENE = """\
+name: "third_party_body"
+participant {
+  role: "left"
+  command: ["{bin}/flexdie-spring-chain"]
+  [flexdie.stand_in.spring_chain] {
+    nodes: 5 x0: 0.0 spacing: 1.0 stiffness: 100.0 cubic: 0.0 interface_nodes: 1
+    driven: true elongation_increment_limit: 1.0
+  }
+}
+participant {
+  role: "spring"
+  command: ["bin/spring.py"]
+  [acme.spring.spring] { x0: 4.0 stiffness: 40.0 }
+}
+tie { first: "left.end" second: "spring.end" stiffness: 50.0 }
+loading { control: STROKE trial_increment: 0.1 }
+end { increments: 10 }
+"""
 
 
 def read_csv(path):
@@ -52,6 +93,39 @@ class MinimalParticipant(unittest.TestCase):
         # The tie carries the same force: its stretch is F / kt.
         stretch = float(chain[-1]["u"]) - u
         self.assertLess(abs(stretch - force / KT), TOLERANCE * s)
+
+    def test_a_body_type_of_its_own_needs_no_change_to_flexdie(self):
+        folder = tempfile.mkdtemp(prefix="flexdie_third_party_")
+        with open(os.path.join(folder, "acme_spring.proto"), "w") as f:
+            f.write(ACME_PROTO)
+        protoc = shutil.which("protoc")
+        self.assertIsNotNone(protoc, "protoc (Debian's protobuf-compiler) builds the bindings")
+        subprocess.run([protoc, "-I", os.path.join(SOURCE, "proto"), "-I", folder,
+                        "--python_out=" + folder, os.path.join(folder, "acme_spring.proto")],
+                       check=True, timeout=60)
+        with open(EXAMPLE) as f:
+            program = (f.read().replace("import spring_chain_pb2", "import acme_spring_pb2")
+                       .replace("spring_chain_pb2.spring_chain", "acme_spring_pb2.spring"))
+        os.makedirs(os.path.join(folder, "bin"))
+        path = os.path.join(folder, "bin", "spring.py")
+        with open(path, "w") as f:
+            f.write(program)
+        os.chmod(path, os.stat(path).st_mode | stat.S_IXUSR)
+        shutil.copy(os.path.join(folder, "acme_spring_pb2.py"), os.path.join(folder, "bin"))
+        scene = os.path.join(folder, "third_party.textproto")
+        with open(scene, "w") as f:
+            f.write(ACME_SCENE)
+        out = os.path.join(folder, "out")
+        run = subprocess.run([os.path.join(BIN, "flexdie-coupler"), "--scene", scene, "--launch",
+                              "--output", out], capture_output=True, text=True, timeout=120,
+                             cwd=tempfile.gettempdir())
+        self.assertEqual(run.returncode, 0, run.stderr)
+        spring = read_csv(os.path.join(out, "spring_final.csv"))
+        chain = read_csv(os.path.join(out, "left_final.csv"))
+        s = float(chain[0]["u"])
+        force = s / (CHAIN_SPRINGS / K1 + 1 / KT + 1 / K2)
+        self.assertLess(abs(float(spring[0]["u"]) - force / K2), TOLERANCE * force / K2)
+        self.assertEqual(float(spring[0]["x"]), 4.0)  # x0 of its own body
 
     def test_the_example_is_short_and_the_docs_show_it_verbatim(self):
         with open(EXAMPLE) as f:

@@ -1,4 +1,6 @@
-// The scene loader: every case file parses; bad input is an error naming file:line:column.
+// The scene loader (the coupler's part of a scene) and the readers of the bodies (sheet, die,
+// spring chain): every scene file of the tree parses; bad input is an error naming
+// file:line:column; a body of a type the program does not know is skipped by the coupler.
 #include "protocol/SceneLoader.hpp"
 
 #include <gtest/gtest.h>
@@ -8,72 +10,120 @@
 #include <iterator>
 
 #include "base/Error.hpp"
+#include "die.pb.h"
+#include "protocol/DieBlock.hpp"
+#include "protocol/SceneReader.hpp"
+#include "protocol/SheetBlock.hpp"
+#include "protocol/SpringChainBlock.hpp"
+#include "sheet.pb.h"
+#include "spring_chain.pb.h"
 
 using namespace flexdie;
 
 namespace {
 
-std::string errorOf(const std::string& text) {
+// The first UserError of f, or "".
+template <class F>
+std::string errorOf(F&& f) {
   try {
-    parseScene(text, "scene.textproto");
+    f();
   } catch (const UserError& e) {
     return e.what();
   }
   return "";
 }
 
+std::string sceneError(const std::string& text) {
+  return errorOf([&] { parseScene(text, "scene.textproto"); });
+}
+
+std::string fileText(const std::string& path) {
+  std::ifstream in(path);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
 const char* const kChain = R"(name: "t"
-spring_chain { role: "a" command: "x" }
+participant { role: "a" command: "x" [flexdie.stand_in.spring_chain] { } }
 loading { control: STROKE trial_increment: 0.1 }
 end { increments: 3 }
 )";
 
-TEST(SceneLoader, EveryCaseFileParses) {
-  int files = 0;
-  for (const auto& entry :
-       std::filesystem::recursive_directory_iterator(std::string(FLEXDIE_SOURCE_DIR) + "/cases"))
-    if (entry.path().extension() == ".textproto") {
-      SCOPED_TRACE(entry.path().string());
-      EXPECT_NO_THROW(loadScene(entry.path().string()));
+const std::string kSceneA = std::string(FLEXDIE_SOURCE_DIR) + "/cases/al1060_elastic_die.textproto";
+
+// Every scene file of the tree loads in the coupler, and each participant's body in its reader.
+TEST(SceneLoader, EverySceneFileOfTheTreeParses) {
+  int files = 0, bodies = 0;
+  for (const char* folder : {"/cases", "/tests/integration/scenes", "/examples"})
+    for (const auto& entry : std::filesystem::recursive_directory_iterator(
+             std::string(FLEXDIE_SOURCE_DIR) + folder)) {
+      if (entry.path().extension() != ".textproto" ||
+          entry.path().filename() == "mistyped_field.textproto")  // its error is the test
+        continue;
+      const std::string file = entry.path().string();
+      SCOPED_TRACE(file);
+      SceneParameters scene;
+      ASSERT_NO_THROW(scene = loadScene(file));
+      const auto parsed = scene_reader::readSceneFile(file);
+      for (const auto& p : parsed->message.participant()) {
+        if (p.HasExtension(sheet::sheet)) {
+          EXPECT_NO_THROW(readSheetBlock(file, p.role()));
+        }
+        if (p.HasExtension(die::die)) {
+          EXPECT_NO_THROW(readDieBlock(file, p.role()));
+        }
+        if (p.HasExtension(stand_in::spring_chain)) {
+          EXPECT_NO_THROW(readSpringChainBlock(file, p.role()));
+        }
+        bodies += p.HasExtension(sheet::sheet) + p.HasExtension(die::die) +
+                  p.HasExtension(stand_in::spring_chain);
+      }
       ++files;
     }
-  EXPECT_GE(files, 4);
+  EXPECT_GE(files, 20);
+  EXPECT_GE(bodies, 35);
 }
 
 // Reference: the numbers of ../shared/SCENES.md, scene A and B.
 TEST(SceneLoader, SceneAHoldsTheNumbersOfScenesMd) {
-  const SceneParameters a =
-      loadScene(std::string(FLEXDIE_SOURCE_DIR) + "/cases/al1060_elastic_die.textproto");
-  ASSERT_TRUE(a.sheet && a.die && a.die->mooney_rivlin);
-  EXPECT_EQ(a.sheet->elements, 33);
-  EXPECT_DOUBLE_EQ(a.sheet->material.E, 69800.0);
-  EXPECT_DOUBLE_EQ(a.sheet->material.swift.K, 163.0);
-  EXPECT_DOUBLE_EQ(a.sheet->material.swift.n, 0.27);
-  EXPECT_DOUBLE_EQ(a.sheet->material.swift.eps0, 0.0055);
-  EXPECT_EQ(a.die->nodes_radial * a.die->nodes_axial, 456);
+  const SceneParameters a = loadScene(kSceneA);
+  ASSERT_EQ(a.participants.size(), 2u);
+  EXPECT_EQ(a.participants[0].role, "sheet");
+  EXPECT_EQ(a.participants[1].role, "die");
+  EXPECT_TRUE(a.participants[0].command.empty());  // the default, {bin}/flexdie-sheet
+  const SheetParameters sheet = readSheetBlock(kSceneA, "sheet");
+  const DieParameters die = readDieBlock(kSceneA, "die");
+  ASSERT_TRUE(die.mooney_rivlin);
+  EXPECT_EQ(sheet.elements, 33);
+  EXPECT_DOUBLE_EQ(sheet.material.E, 69800.0);
+  EXPECT_DOUBLE_EQ(sheet.material.swift.K, 163.0);
+  EXPECT_DOUBLE_EQ(sheet.material.swift.n, 0.27);
+  EXPECT_DOUBLE_EQ(sheet.material.swift.eps0, 0.0055);
+  EXPECT_EQ(die.nodes_radial * die.nodes_axial, 456);
   // E = 10, nu = 0.49 as a neo-Hookean solid: C10 = E / (4 (1 + nu)), C01 = 0,
   // K = E / (3 (1 - 2 nu)); the scene file gives them to 10 digits.
-  EXPECT_NEAR(a.die->mooney_rivlin->C10, 10.0 / (4 * 1.49), 1e-9);
-  EXPECT_EQ(a.die->mooney_rivlin->C01, 0.0);
-  EXPECT_NEAR(a.die->mooney_rivlin->bulk_modulus, 10.0 / (3 * 0.02), 1e-6);
-  EXPECT_EQ(a.die->mooney_rivlin->volumetric, MooneyRivlinMaterial::Volumetric::SimoTaylor);
-  EXPECT_DOUBLE_EQ(a.die->wall_surface_depth, 10.0);
+  EXPECT_NEAR(die.mooney_rivlin->C10, 10.0 / (4 * 1.49), 1e-9);
+  EXPECT_EQ(die.mooney_rivlin->C01, 0.0);
+  EXPECT_NEAR(die.mooney_rivlin->bulk_modulus, 10.0 / (3 * 0.02), 1e-6);
+  EXPECT_EQ(die.mooney_rivlin->volumetric, MooneyRivlinMaterial::Volumetric::SimoTaylor);
+  EXPECT_DOUBLE_EQ(die.wall_surface_depth, 10.0);
   ASSERT_EQ(a.contacts.size(), 2u);
   EXPECT_EQ(a.contacts[1].slave, "die.wall");
-  EXPECT_TRUE(a.sheet->bottom_face_contact);  // named by the contact pair
-  EXPECT_FALSE(a.sheet->top_face_contact);    // nothing touches the top face in scene A
+  EXPECT_TRUE(sheet.bottom_face_contact);  // named by the contact pair
+  EXPECT_FALSE(sheet.top_face_contact);    // nothing touches the top face in scene A
   EXPECT_EQ(a.reported_heights, (std::vector<double>{19.5, 30.0}));
   EXPECT_DOUBLE_EQ(*a.end.bulge_height, 30.0);
-  EXPECT_EQ(a.die->tangent_reuse, 8);           // the scene's choice (docs/validation-coupled.md)
+  EXPECT_EQ(die.tangent_reuse, 8);              // the scene's choice (docs/validation-coupled.md)
   EXPECT_EQ(DieParameters{}.tangent_reuse, 0);  // the paper's scheme is the default
-  const SceneParameters b =
-      loadScene(std::string(FLEXDIE_SOURCE_DIR) + "/cases/ss321_polyurethane.textproto");
-  ASSERT_TRUE(b.die && b.die->mooney_rivlin);
-  EXPECT_DOUBLE_EQ(b.die->mooney_rivlin->C10, 4.0);
-  EXPECT_DOUBLE_EQ(b.die->mooney_rivlin->bulk_modulus, 2000.0);
-  EXPECT_EQ(b.die->nodes_radial * b.die->nodes_axial, 546);
-  EXPECT_EQ(b.sheet->elements, 51);
-  EXPECT_TRUE(b.sheet->top_face_contact);
+  const std::string scene_b = std::string(FLEXDIE_SOURCE_DIR) + "/cases/ss321_polyurethane.textproto";
+  const SceneParameters b = loadScene(scene_b);
+  const DieParameters b_die = readDieBlock(scene_b, "die");
+  const SheetParameters b_sheet = readSheetBlock(scene_b, "sheet");
+  ASSERT_TRUE(b_die.mooney_rivlin);
+  EXPECT_DOUBLE_EQ(b_die.mooney_rivlin->C10, 4.0);
+  EXPECT_DOUBLE_EQ(b_die.mooney_rivlin->bulk_modulus, 2000.0);
+  EXPECT_EQ(b_die.nodes_radial * b_die.nodes_axial, 546);
+  EXPECT_EQ(b_sheet.elements, 51);
+  EXPECT_TRUE(b_sheet.top_face_contact);
   ASSERT_EQ(b.rigid_tools.size(), 1u);
   EXPECT_EQ(b.rigid_tools[0].outward_side, -1);
   EXPECT_DOUBLE_EQ(b.rigid_tools[0].pieces[1].arc->radius, 3.0);
@@ -82,69 +132,163 @@ TEST(SceneLoader, SceneAHoldsTheNumbersOfScenesMd) {
 
 TEST(SceneLoader, DefaultsComeFromTheParameterStructs) {
   const SceneParameters s = parseScene(kChain, "chain");
-  EXPECT_EQ(s.spring_chains.at(0).nodes, SpringChainParameters{}.nodes);
   EXPECT_EQ(s.output.folder, "out/t");
   EXPECT_EQ(s.participants.at(0).command, std::vector<std::string>{"x"});
+  const SpringChainParameters c = parseSpringChainBlock(kChain, "chain", "a");
+  EXPECT_EQ(c.role, "a");
+  EXPECT_EQ(c.nodes, SpringChainParameters{}.nodes);
+  EXPECT_EQ(c.stiffness, SpringChainParameters{}.stiffness);
 }
 
 TEST(SceneLoader, MistypedFieldNameGivesFileLineColumn) {
-  const std::string e = errorOf(std::string(kChain) + "numerics { normal_penalty_facter: 3 }\n");
+  const std::string e = sceneError(std::string(kChain) + "numerics { normal_penalty_facter: 3 }\n");
   EXPECT_NE(e.find("scene.textproto:5:"), std::string::npos) << e;
   EXPECT_NE(e.find("normal_penalty_facter"), std::string::npos) << e;
 }
 
-TEST(SceneLoader, MistypedValueGivesFileLineColumn) {
-  const std::string e = errorOf(R"(name: "t"
-spring_chain { role: "a" command: "x"
-  nodes: "many" }
+// Inside a body whose type the reader knows the parser is as strict as anywhere else.
+TEST(SceneLoader, MistypedFieldInsideAKnownBodyGivesFileLineColumn) {
+  const std::string text = R"(name: "t"
+participant { role: "sheet" [flexdie.sheet.sheet] {
+  blank_radius: 50 thicknes: 1 } }
 loading { control: STROKE trial_increment: 0.1 }
-end { increments: 3 })");
+end { increments: 3 })";
+  const std::string e = errorOf([&] { parseSheetBlock(text, "scene.textproto", "sheet"); });
+  EXPECT_NE(e.find("scene.textproto:3:"), std::string::npos) << e;
+  EXPECT_NE(e.find("thicknes"), std::string::npos) << e;
+}
+
+TEST(SceneLoader, MistypedValueGivesFileLineColumn) {
+  const std::string text = R"(name: "t"
+participant { role: "a" [flexdie.stand_in.spring_chain] {
+  nodes: "many" } }
+loading { control: STROKE trial_increment: 0.1 }
+end { increments: 3 })";
+  const std::string e = errorOf([&] { parseSpringChainBlock(text, "scene.textproto", "a"); });
   EXPECT_NE(e.find("scene.textproto:3:"), std::string::npos) << e;
 }
 
 TEST(SceneLoader, MissingRequiredFieldNamesItAndItsBlock) {
-  const std::string e = errorOf(R"(name: "t"
-sheet {
-  blank_radius: 50 mid_surface_z: 0 elements: 4
-  material { young_modulus: 1 poisson_ratio: 0.3 swift { k: 1 n: 0.2 eps0: 0.01 } }
+  const std::string text = R"(name: "t"
+participant { role: "sheet"
+  [flexdie.sheet.sheet] {
+    blank_radius: 50 mid_surface_z: 0 elements: 4
+    material { young_modulus: 1 poisson_ratio: 0.3 swift { k: 1 n: 0.2 eps0: 0.01 } }
+  }
 }
 loading { control: STROKE trial_increment: 0.1 }
-end { increments: 3 })");
-  EXPECT_NE(e.find("scene.textproto:2:"), std::string::npos) << e;
+end { increments: 3 })";
+  EXPECT_EQ(sceneError(text), "");  // the coupler does not read the body
+  const std::string e = errorOf([&] { parseSheetBlock(text, "scene.textproto", "sheet"); });
+  EXPECT_NE(e.find("scene.textproto:3:"), std::string::npos) << e;
   EXPECT_NE(e.find("missing field sheet.thickness"), std::string::npos) << e;
 }
 
 TEST(SceneLoader, OutOfRangeValueIsRejectedAtItsLine) {
   std::string text = kChain;
-  text.replace(text.find("command"), 0, "stiffness: -5\n  ");
-  const std::string e = errorOf(text);
-  EXPECT_NE(e.find("scene.textproto:2:26:"), std::string::npos) << e;  // where "stiffness" stands
-  EXPECT_NE(e.find("spring_chain[0].stiffness = -5 lies outside (0, inf)"), std::string::npos) << e;
+  text.replace(text.find("{ }"), 3, "{ stiffness: -5 }");
+  const std::string e = errorOf([&] { parseSpringChainBlock(text, "scene.textproto", "a"); });
+  EXPECT_NE(e.find("scene.textproto:2:72:"), std::string::npos) << e;  // where "stiffness" stands
+  EXPECT_NE(e.find("a.stiffness = -5 lies outside (0, inf)"), std::string::npos) << e;
 }
 
 TEST(SceneLoader, TangentReuseOutsideItsRangeIsRejected) {
-  std::ifstream in(std::string(FLEXDIE_SOURCE_DIR) + "/cases/al1060_elastic_die.textproto");
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::string text = fileText(kSceneA);
   text.replace(text.find("tangent_reuse: 8"), 16, "tangent_reuse: 11");
-  const std::string e = errorOf(text);
+  const std::string e = errorOf([&] { parseDieBlock(text, "scene.textproto", "die"); });
   EXPECT_NE(e.find("die.tangent_reuse = 11 lies outside [0, 10]"), std::string::npos) << e;
 }
 
 TEST(SceneLoader, MissingEndConditionIsAnError) {
-  const std::string e = errorOf(R"(name: "t"
-spring_chain { role: "a" command: "x" }
+  const std::string e = sceneError(R"(name: "t"
+participant { role: "a" }
 loading { control: STROKE trial_increment: 0.1 }
 end { })");
   EXPECT_NE(e.find("end: give at least one of"), std::string::npos) << e;
 }
 
 TEST(SceneLoader, UnreadableFileIsNamed) {
-  try {
-    loadScene("/nonexistent/scene.textproto");
-    FAIL();
-  } catch (const UserError& e) {
-    EXPECT_NE(std::string(e.what()).find("/nonexistent/scene.textproto"), std::string::npos);
-  }
+  const std::string e = errorOf([] { loadScene("/nonexistent/scene.textproto"); });
+  EXPECT_NE(e.find("/nonexistent/scene.textproto"), std::string::npos) << e;
+  const std::string f = errorOf([] { readSheetBlock("/nonexistent/scene.textproto", "sheet"); });
+  EXPECT_NE(f.find("/nonexistent/scene.textproto"), std::string::npos) << f;
+}
+
+// ---- participants --------------------------------------------------------------------------
+
+// A third party's body, an extension of Participant that no flexdie program links, is skipped
+// by the coupler's loader (and by the readers of the other bodies); the rest stays strict.
+TEST(SceneLoader, AThirdPartysBodyLoadsInTheCoupler) {
+  const std::string text = R"(name: "t"
+participant {
+  role: "membrane"
+  command: ["{python}", "membrane.py", "--fast"]
+  [acme.membrane.membrane] { tension: 3.5 layer { name: "a" ply: [1, 2] } kind: SOFT }
+}
+participant { role: "a" command: "x" [flexdie.stand_in.spring_chain] { nodes: 4 } }
+tie { first: "membrane.edge" second: "a.end" stiffness: 10 }
+loading { control: STROKE trial_increment: 0.1 }
+end { increments: 3 })";
+  const SceneParameters s = parseScene(text, "scene.textproto");
+  ASSERT_EQ(s.participants.size(), 2u);
+  EXPECT_EQ(s.participants[0].role, "membrane");
+  EXPECT_EQ(s.participants[0].command,
+            (std::vector<std::string>{"{python}", "membrane.py", "--fast"}));
+  EXPECT_EQ(parseSpringChainBlock(text, "scene.textproto", "a").nodes, 4);
+  // Strict outside the unknown body.
+  std::string bad = text;
+  bad.replace(bad.find("stiffness: 10"), 13, "stifness: 10");
+  EXPECT_NE(sceneError(bad).find("scene.textproto:8:"), std::string::npos) << sceneError(bad);
+}
+
+// A participant without the body its program reads: the error names the role, the block to
+// write and file:line:column (of the participant block); a role the scene lacks names the file.
+TEST(SceneLoader, AMissingBodyNamesTheRoleAndTheExtension) {
+  const std::string text = R"(name: "t"
+participant { role: "sheet" [flexdie.sheet.sheet] { blank_radius: 50 } }
+participant {
+  role: "die"
+}
+loading { control: STROKE trial_increment: 0.1 }
+end { increments: 3 })";
+  const std::string e = errorOf([&] { parseDieBlock(text, "scene.textproto", "die"); });
+  EXPECT_NE(e.find("scene.textproto:3:"), std::string::npos) << e;
+  EXPECT_NE(e.find("participant 'die' has no body [flexdie.die.die] { ... }"), std::string::npos) << e;
+  const std::string wrong = errorOf([&] { parseDieBlock(text, "scene.textproto", "sheet"); });
+  EXPECT_NE(wrong.find("participant 'sheet' has no body [flexdie.die.die] { ... }"),
+            std::string::npos) << wrong;
+  EXPECT_NE(wrong.find("(it holds [flexdie.sheet.sheet])"), std::string::npos) << wrong;
+  const std::string absent = errorOf([&] { parseDieBlock(text, "scene.textproto", "pad"); });
+  EXPECT_NE(absent.find("scene.textproto: the scene has no participant with role 'pad'"),
+            std::string::npos) << absent;
+}
+
+TEST(SceneLoader, RolesAreRequiredWellFormedAndUnique) {
+  const std::string tail = "loading { control: STROKE trial_increment: 0.1 }\nend { increments: 3 }\n";
+  EXPECT_NE(sceneError("name: \"t\"\n" + tail).find("the scene has no participant"), std::string::npos);
+  EXPECT_NE(sceneError("name: \"t\"\nparticipant { command: \"x\" }\n" + tail)
+                .find("missing field participant[0].role"),
+            std::string::npos);
+  EXPECT_NE(sceneError("name: \"t\"\nparticipant { role: \"Die\" }\n" + tail)
+                .find("scene.textproto:2:15: participant[0].role 'Die' must match [a-z0-9_]+"),
+            std::string::npos)
+      << sceneError("name: \"t\"\nparticipant { role: \"Die\" }\n" + tail);
+  EXPECT_NE(sceneError("name: \"t\"\nparticipant { role: \"a\" }\nparticipant { role: \"a\" }\n" + tail)
+                .find("scene.textproto:3:15: role 'a' is used twice"),
+            std::string::npos);
+}
+
+// The sheet's faces are interface surfaces when a contact pair names them by its own role.
+TEST(SceneLoader, TheSheetsFacesFollowTheContactPairsOfItsRole) {
+  std::string text = fileText(kSceneA);
+  const SheetParameters as_sheet = parseSheetBlock(text, "a.textproto", "sheet");
+  EXPECT_TRUE(as_sheet.bottom_face_contact);
+  for (std::string::size_type at = 0; (at = text.find("\"sheet", at)) != std::string::npos;)
+    text.replace(at, 6, "\"blank");
+  const SheetParameters as_blank = parseSheetBlock(text, "a.textproto", "blank");
+  EXPECT_TRUE(as_blank.bottom_face_contact);
+  EXPECT_FALSE(as_blank.top_face_contact);
+  EXPECT_EQ(as_blank.elements, as_sheet.elements);
 }
 
 }  // namespace

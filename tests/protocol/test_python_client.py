@@ -22,6 +22,8 @@ import numpy as np
 import zmq
 
 import coupling_pb2 as wire
+import sheet_pb2
+import spring_chain_pb2
 from flexdie import participant as fp
 from flexdie.participant import Kind
 
@@ -533,21 +535,60 @@ class SceneAndCommandLine(unittest.TestCase):
         return path
 
     def test_a_mistyped_field_names_file_line_and_column(self):
-        path = self.scene_file('name: "s"\nspring_chain {\n  role: "a"\n  stiffnes: 1\n}\n')
+        path = self.scene_file('name: "s"\nparticipant {\n  role: "a"\n  rol: "b"\n}\n')
         with self.assertRaises(fp.Error) as caught:
             fp.load_scene(path)
         self.assertIn(path + ":4:", str(caught.exception))
+        self.assertIn("rol", str(caught.exception))
+
+    def test_a_mistyped_field_inside_a_known_body_names_file_line_and_column(self):
+        path = self.scene_file('name: "s"\nparticipant {\n  role: "a"\n'
+                               '  [flexdie.stand_in.spring_chain] {\n    stiffnes: 1\n  }\n}\n')
+        with self.assertRaises(fp.Error) as caught:
+            fp.load_scene(path)
+        self.assertIn(path + ":5:", str(caught.exception))
         self.assertIn("stiffnes", str(caught.exception))
 
-    def test_the_own_block_and_its_defaults(self):
-        scene = fp.load_scene(self.scene_file(
-            'name: "s"\nspring_chain { role: "a" stiffness: 7 }\nspring_chain { role: "b" }\n'))
-        block = fp.scene_block(scene, "spring_chain", "a")
+    def test_the_own_body_and_its_defaults(self):
+        path = self.scene_file(
+            'name: "s"\n'
+            'participant { role: "a" [flexdie.stand_in.spring_chain] { stiffness: 7 } }\n'
+            'participant { role: "b" [flexdie.stand_in.spring_chain] { } }\n'
+            'participant { role: "c" [flexdie.sheet.sheet] { thickness: 1 } }\n'
+            'participant { role: "d" }\n')
+        scene = fp.load_scene(path)
+        block = fp.body(scene, "a", spring_chain_pb2.spring_chain, path)
         self.assertEqual(fp.value(block, "stiffness", 100.0), 7.0)
         self.assertEqual(fp.value(block, "cubic", 0.5), 0.5)
+        self.assertEqual(fp.body(scene, "c", sheet_pb2.sheet).thickness, 1.0)
         with self.assertRaises(fp.Error) as caught:
-            fp.scene_block(scene, "spring_chain", "c")
-        self.assertIn("the scene has no spring_chain block with role 'c'", str(caught.exception))
+            fp.body(scene, "e", spring_chain_pb2.spring_chain, path)
+        self.assertIn(f"{path}: the scene has no participant with role 'e'", str(caught.exception))
+        with self.assertRaises(fp.Error) as caught:
+            fp.body(scene, "d", spring_chain_pb2.spring_chain, path)
+        self.assertIn(f"{path}: participant 'd' has no body [flexdie.stand_in.spring_chain] "
+                      "{ ... }", str(caught.exception))
+        with self.assertRaises(fp.Error) as caught:
+            fp.body(scene, "c", spring_chain_pb2.spring_chain, path)
+        self.assertIn("(it holds [flexdie.sheet.sheet])", str(caught.exception))
+
+    def test_a_third_partys_body_is_skipped(self):
+        scene = fp.load_scene(self.scene_file(
+            'name: "s"\nparticipant { role: "m" [acme.membrane.membrane] { tension: 3 '
+            'layer { ply: [1, 2] } } }\n'
+            'participant { role: "a" [flexdie.stand_in.spring_chain] { nodes: 4 } }\n'))
+        self.assertEqual([p.role for p in scene.participant], ["m", "a"])
+        self.assertEqual(fp.body(scene, "a", spring_chain_pb2.spring_chain).nodes, 4)
+
+    def test_a_role_the_scene_lacks_is_an_error(self):
+        path = self.scene_file('name: "s"\nparticipant { role: "left" }\n')
+        err = io.StringIO()
+        with redirect_stderr(err):
+            status = fp.run(lambda client, options: None, "p.py",
+                            ["--connect", "ipc:///tmp/nothing", "--scene", path, "--role", "right"])
+        self.assertEqual(status, 1)
+        self.assertIn(f"p.py (right): error at increment 0: {path}: the scene has no participant "
+                      "with role 'right'", err.getvalue())
 
     def test_help_prints_the_usage_to_stdout_and_returns_0(self):
         out = io.StringIO()
@@ -577,7 +618,7 @@ class SceneAndCommandLine(unittest.TestCase):
 
         coupler = FakeCoupler(script)
         self.addCleanup(coupler.cleanup)
-        path = self.scene_file('name: "s"\nspring_chain { role: "left" }\n')
+        path = self.scene_file('name: "s"\nparticipant { role: "left" }\n')
         err = io.StringIO()
         with redirect_stderr(err):
             status = fp.run(main, "p.py", ["--connect", coupler.endpoint, "--scene", path,
@@ -604,7 +645,7 @@ class SceneAndCommandLine(unittest.TestCase):
 
         coupler = FakeCoupler(script)
         self.addCleanup(coupler.cleanup)
-        path = self.scene_file('name: "s"\nspring_chain { role: "left" }\n')
+        path = self.scene_file('name: "s"\nparticipant { role: "left" }\n')
         err = io.StringIO()
         with redirect_stderr(err):
             status = fp.run(main, "p.py", ["--connect", coupler.endpoint, "--scene", path,

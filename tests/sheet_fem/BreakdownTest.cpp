@@ -23,19 +23,17 @@ std::string breakdownMessage(F&& f) {
 
 TEST(SheetBreakdown, BadParametersAreUserErrors) {
   for (int which = 0; which < 4; ++which) {
-    SceneParameters scene = test::al1060Scene(FollowerPressureControl::PoleRise);
-    if (which == 0) scene.sheet->thickness = 0;
-    if (which == 1) scene.sheet->elements = 0;
-    if (which == 2) scene.sheet->material.E = -1;
-    if (which == 3) scene.sheet->thickness_points = 3;
-    EXPECT_THROW(SheetModel{scene}, UserError) << "case " << which;
+    test::SheetScene scene = test::al1060Scene(FollowerPressureControl::PoleRise);
+    if (which == 0) scene.sheet.thickness = 0;
+    if (which == 1) scene.sheet.elements = 0;
+    if (which == 2) scene.sheet.material.E = -1;
+    if (which == 3) scene.sheet.thickness_points = 3;
+    EXPECT_THROW(test::sheetModel(scene), UserError) << "case " << which;
   }
-  SceneParameters none;
-  EXPECT_THROW(SheetModel{none}, UserError);
 }
 
 TEST(SheetBreakdown, NegativeJacobianNamesElementAndIncrement) {
-  SheetBody body(*test::al1060Scene(FollowerPressureControl::None, 10).sheet);
+  SheetBody body(test::al1060Scene(FollowerPressureControl::None, 10).sheet);
   Eigen::VectorXd dq = Eigen::VectorXd::Zero(body.dofCount());
   dq(3 * 1) = -8.0;  // node 1 (r = 5) pushed to r = -3: hoop radius of element 0 negative
   const std::string m = breakdownMessage([&] { body.advance(dq, 7); });
@@ -45,7 +43,7 @@ TEST(SheetBreakdown, NegativeJacobianNamesElementAndIncrement) {
 }
 
 TEST(SheetBreakdown, InvertedDirectorNamesElementAndIncrement) {
-  SheetBody body(*test::al1060Scene(FollowerPressureControl::None, 10).sheet);
+  SheetBody body(test::al1060Scene(FollowerPressureControl::None, 10).sheet);
   Eigen::VectorXd dq = Eigen::VectorXd::Zero(body.dofCount());
   dq(3 * 4 + 2) = dq(3 * 5 + 2) = 3.0;  // directors of nodes 4, 5 turned by 172 degrees
   const std::string m = breakdownMessage([&] { body.advance(dq, 12); });
@@ -54,7 +52,7 @@ TEST(SheetBreakdown, InvertedDirectorNamesElementAndIncrement) {
 }
 
 TEST(SheetBreakdown, VanishingThicknessNamesElementAndIncrement) {
-  SheetBody body(*test::al1060Scene(FollowerPressureControl::None, 10).sheet);
+  SheetBody body(test::al1060Scene(FollowerPressureControl::None, 10).sheet);
   Eigen::VectorXd dq = Eigen::VectorXd::Zero(body.dofCount());
   // A huge equibiaxial stretch of the outer elements: thickness -> exp(-eps) underflows.
   for (int i = 6; i <= 10; ++i) dq(3 * i) = 1e300 * (i - 5);
@@ -64,7 +62,7 @@ TEST(SheetBreakdown, VanishingThicknessNamesElementAndIncrement) {
 }
 
 TEST(SheetBreakdown, NaNLoadIsReportedWithTheIncrement) {
-  SheetModel model(test::al1060Scene(FollowerPressureControl::Pressure));
+  SheetModel model = test::sheetModel(test::al1060Scene(FollowerPressureControl::Pressure));
   IncrementLoad load;
   load.increment = 5;
   load.pressure_increment = std::nan("");

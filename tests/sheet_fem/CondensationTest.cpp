@@ -11,10 +11,10 @@
 namespace flexdie {
 namespace {
 
-SceneParameters contactScene(FollowerPressureControl control) {
-  SceneParameters scene = test::al1060Scene(control, 12);
-  scene.sheet->bottom_face_contact = true;
-  scene.sheet->top_face_contact = true;
+test::SheetScene contactScene(FollowerPressureControl control) {
+  test::SheetScene scene = test::al1060Scene(control, 12);
+  scene.sheet.bottom_face_contact = true;
+  scene.sheet.top_face_contact = true;
   return scene;
 }
 
@@ -40,7 +40,7 @@ void advanceAlone(SheetModel& model, const IncrementLoad& trial, int increments)
 TEST(SheetCondensation, CondensationThenRecoveryReproducesTheFullSolve) {
   for (FollowerPressureControl control :
        {FollowerPressureControl::PoleRise, FollowerPressureControl::Pressure}) {
-    SheetModel model(contactScene(control));
+    SheetModel model = test::sheetModel(contactScene(control));
     IncrementLoad trial;
     trial.control_increment = 0.2;
     trial.pressure_increment = 0.02;
@@ -78,7 +78,7 @@ TEST(SheetCondensation, CondensationThenRecoveryReproducesTheFullSolve) {
 // first order; reference: the positions after commit, tolerance 1e-3 |r G x| (second order).
 // Surfaces: "bottom" outward_side -1, "top" +1, pole to clamp; the bottom face lies t/2 below.
 TEST(SheetCondensation, InterfacePointsMoveByGTimesTheInterfaceIncrement) {
-  SheetModel model(contactScene(FollowerPressureControl::Pressure));
+  SheetModel model = test::sheetModel(contactScene(FollowerPressureControl::Pressure));
   IncrementLoad trial;
   trial.pressure_increment = 0.02;
   advanceAlone(model, trial, 30);
@@ -106,7 +106,7 @@ TEST(SheetCondensation, InterfacePointsMoveByGTimesTheInterfaceIncrement) {
 
 // With neither face in contact the participant has n = 0 and S is 0 x 0.
 TEST(SheetCondensation, NoContactFacesMeansNoInterface) {
-  SheetModel model(test::al1060Scene(FollowerPressureControl::PoleRise));
+  SheetModel model = test::sheetModel(test::al1060Scene(FollowerPressureControl::PoleRise));
   IncrementLoad load;
   load.increment = 1;
   load.control_increment = 0.1;
@@ -123,7 +123,7 @@ TEST(SheetCondensation, NoContactFacesMeansNoInterface) {
 // reference the dense solve of the same system with the interface values imposed through an
 // added interface stiffness; tolerance 1e-12 relative.
 TEST(SheetCondensation, SchurComplementOnAnArbitrarySubset) {
-  SheetModel model(test::al1060Scene(FollowerPressureControl::PoleRise));
+  SheetModel model = test::sheetModel(test::al1060Scene(FollowerPressureControl::PoleRise));
   IncrementLoad trial;
   trial.control_increment = 0.2;
   test::driveLone(model, trial, "h", {8.0});
@@ -155,8 +155,9 @@ TEST(SheetCondensation, SchurComplementOnAnArbitrarySubset) {
 // (f_int = 0) R = G^T f is the whole external force, so residual_norm = |R| / |f_ext| = 1.
 // Tolerances: g bitwise unchanged; the norm 1e-14 (one division of two equal sums).
 TEST(SheetCondensation, ContactForcesEnterTheResidualNormOnly) {
-  SceneParameters scene = contactScene(FollowerPressureControl::None);
-  SheetModel plain(scene), touched(scene);
+  test::SheetScene scene = contactScene(FollowerPressureControl::None);
+  SheetModel plain = test::sheetModel(scene);
+  SheetModel touched = test::sheetModel(scene);
   const InterfaceGeometry geo = touched.interfaceGeometry();
   Eigen::VectorXd f(2 * geo.points.cols());
   for (Eigen::Index i = 0; i < f.size(); ++i) f(i) = std::sin(1.0 + i);

@@ -42,9 +42,9 @@ std::vector<double> heights() {
 }
 
 test::DriverRun bulgeRun(double strain_limit, const std::string& folder = "") {
-  SceneParameters scene = test::al1060Scene(FollowerPressureControl::PoleRise);
-  scene.sheet->strain_increment_limit = strain_limit;
-  SheetModel model(scene);
+  test::SheetScene scene = test::al1060Scene(FollowerPressureControl::PoleRise);
+  scene.sheet.strain_increment_limit = strain_limit;
+  SheetModel model = test::sheetModel(scene);
   IncrementLoad trial;
   trial.control_increment = 0.2;  // trial pole-rise increment [mm]; r1 r2 r3 cut it
   return test::driveLone(model, trial, "h", heights(), folder);
@@ -121,8 +121,8 @@ TEST(HydraulicBulge, PassesThePressureMaximum) {
   double hill_peak_h = 0, hill_peak_p = 0;
   for (double h = 10; h <= 40; h += 0.01)
     if (hillPressure(h) > hill_peak_p) hill_peak_p = hillPressure(h), hill_peak_h = h;
-  SceneParameters scene = test::al1060Scene(FollowerPressureControl::PoleRise);
-  SheetModel model(scene);
+  test::SheetScene scene = test::al1060Scene(FollowerPressureControl::PoleRise);
+  SheetModel model = test::sheetModel(scene);
   IncrementLoad trial;
   trial.control_increment = 0.2;
   const test::DriverRun run = test::driveLone(model, trial, "h", {30, 36});
@@ -166,7 +166,7 @@ TEST(HydraulicBulge, PlasticPointsStayOnTheYieldSurface) {
 // pressure control to p = 2.0 MPa lands at the h the pole-rise run has at that pressure
 // (interpolated); tolerance 0.5 % (the two paths are discretised differently).
 TEST(HydraulicBulge, PressureControlFollowsTheSamePath) {
-  SheetModel model(test::al1060Scene(FollowerPressureControl::Pressure));
+  SheetModel model = test::sheetModel(test::al1060Scene(FollowerPressureControl::Pressure));
   IncrementLoad trial;
   trial.pressure_increment = 0.02;
   const test::DriverRun run = test::driveLone(model, trial, "pressure", {2.0});
@@ -194,10 +194,10 @@ TEST(HydraulicBulge, PressureControlFollowsTheSamePath) {
 // stiffer (p/t0 at most +0.5 %): a shear-locking element would make it orders of magnitude
 // stiffer.
 TEST(HydraulicBulge, ThinSheetOfVariantH2ScalesLikeAMembrane) {
-  SceneParameters scene = test::al1060Scene(FollowerPressureControl::PoleRise);
-  scene.sheet->thickness = 0.2;
-  scene.sheet->mid_surface_z = 40.1;
-  SheetModel model(scene);
+  test::SheetScene scene = test::al1060Scene(FollowerPressureControl::PoleRise);
+  scene.sheet.thickness = 0.2;
+  scene.sheet.mid_surface_z = 40.1;
+  SheetModel model = test::sheetModel(scene);
   IncrementLoad trial;
   trial.control_increment = 0.2;
   const test::DriverRun thin = test::driveLone(model, trial, "h", {10, 20, 30});

@@ -15,7 +15,7 @@ namespace flexdie {
 namespace {
 
 SheetParameters freeSheet(bool axisymmetric) {
-  SheetParameters s = *test::al1060Scene(FollowerPressureControl::None, 10).sheet;
+  SheetParameters s = test::al1060Scene(FollowerPressureControl::None, 10).sheet;
   s.clamped_edge = false;
   s.symmetry_axis = false;
   s.axisymmetric = axisymmetric;

@@ -10,7 +10,7 @@ namespace flexdie {
 namespace {
 
 void BM_BulgeIncrement(benchmark::State& state) {
-  SheetModel model(test::al1060Scene(FollowerPressureControl::PoleRise, state.range(0)));
+  SheetModel model = test::sheetModel(test::al1060Scene(FollowerPressureControl::PoleRise, state.range(0)));
   IncrementLoad trial;
   trial.control_increment = 0.2;
   test::driveLone(model, trial, "h", {10.0});
@@ -32,7 +32,7 @@ BENCHMARK(BM_BulgeIncrement)->Arg(33)->Arg(132)->Unit(benchmark::kMicrosecond);
 
 void BM_WholeBulge(benchmark::State& state) {
   for (auto _ : state) {
-    SheetModel model(test::al1060Scene(FollowerPressureControl::PoleRise));
+    SheetModel model = test::sheetModel(test::al1060Scene(FollowerPressureControl::PoleRise));
     IncrementLoad trial;
     trial.control_increment = 0.2;
     benchmark::DoNotOptimize(test::driveLone(model, trial, "h", {30.0}));

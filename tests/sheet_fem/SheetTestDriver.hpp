@@ -13,13 +13,23 @@
 #include <vector>
 
 #include "base/SceneParameters.hpp"
+#include "base/SheetParameters.hpp"
 #include "sheet_fem/SheetModel.hpp"
 
 namespace flexdie::test {
 
+// A sheet body and the coupler's part of its scene (the load's control, the outputs).
+struct SheetScene : SceneParameters {
+  SheetParameters sheet;
+};
+
+inline SheetModel sheetModel(const SheetScene& scene) {
+  return SheetModel(scene.sheet, scene);
+}
+
 // Scene A's sheet (SCENES.md): Al1060, a = 50, t0 = 1, 33 elements, clamped, symmetry axis.
-inline SceneParameters al1060Scene(FollowerPressureControl control, int elements = 33) {
-  SceneParameters scene;
+inline SheetScene al1060Scene(FollowerPressureControl control, int elements = 33) {
+  SheetScene scene;
   scene.name = "al1060_hydraulic_bulge";
   SheetParameters s;
   s.blank_radius = 50;
@@ -39,14 +49,14 @@ inline SceneParameters al1060Scene(FollowerPressureControl control, int elements
 }
 
 // An elastic clamped plate (yield stress 1e9 MPa: never yields).
-inline SceneParameters elasticPlateScene(double a, double t, int elements,
-                                         FollowerPressureControl control) {
-  SceneParameters scene = al1060Scene(control, elements);
+inline SheetScene elasticPlateScene(double a, double t, int elements,
+                                    FollowerPressureControl control) {
+  SheetScene scene = al1060Scene(control, elements);
   scene.name = "clamped_plate";
-  scene.sheet->blank_radius = a;
-  scene.sheet->thickness = t;
-  scene.sheet->mid_surface_z = 0;
-  scene.sheet->material.swift = {1e9, 0.0, 0.5};
+  scene.sheet.blank_radius = a;
+  scene.sheet.thickness = t;
+  scene.sheet.mid_surface_z = 0;
+  scene.sheet.material.swift = {1e9, 0.0, 0.5};
   return scene;
 }
 

@@ -44,7 +44,7 @@ double largestYieldRatio(const SheetModel& model, int* plastic = nullptr) {
 // the committed strains are exact, so the landing is off by O(r1 dq)^2). The limit names its
 // element and thickness point.
 TEST(SheetStepLimits, R1LandsTheFirstPointOnTheYieldSurface) {
-  SheetModel model(test::al1060Scene(FollowerPressureControl::PoleRise));
+  SheetModel model = test::sheetModel(test::al1060Scene(FollowerPressureControl::PoleRise));
   const Recovery rec = firstTrial(model, 0.5);
   const StepLimit& r1 = limitOf(rec, "r1");
   ASSERT_LT(r1.value, 1.0);
@@ -63,11 +63,11 @@ TEST(SheetStepLimits, R1LandsTheFirstPointOnTheYieldSurface) {
 // point lies outside the surface (max f / sigma_y <= 1e-6, as for the exact landing) and some
 // are plastic.
 TEST(SheetStepLimits, R1FloorStepsThroughTheYieldSurfaceWithoutLeavingIt) {
-  SheetModel exact_model(test::al1060Scene(FollowerPressureControl::PoleRise));
+  SheetModel exact_model = test::sheetModel(test::al1060Scene(FollowerPressureControl::PoleRise));
   const double exact = limitOf(firstTrial(exact_model, 5.0), "r1").value;
-  SceneParameters scene = test::al1060Scene(FollowerPressureControl::PoleRise);
-  scene.sheet->yield_step_floor = 2 * exact;
-  SheetModel model(scene);
+  test::SheetScene scene = test::al1060Scene(FollowerPressureControl::PoleRise);
+  scene.sheet.yield_step_floor = 2 * exact;
+  SheetModel model = test::sheetModel(scene);
   const Recovery rec = firstTrial(model, 5.0);
   EXPECT_DOUBLE_EQ(limitOf(rec, "r1").value, 2 * exact);
   model.commit(2 * exact);
@@ -83,7 +83,7 @@ TEST(SheetStepLimits, R1FloorStepsThroughTheYieldSurfaceWithoutLeavingIt) {
 // (rotation increment) equal to the limit; the rotation limit is in degrees (0.5 by default).
 // Reference: the limit values; tolerance 1 % (linearised trial against the committed state).
 TEST(SheetStepLimits, R2AndR3ScaleTheTrialToTheirLimits) {
-  SheetModel model(test::al1060Scene(FollowerPressureControl::PoleRise));
+  SheetModel model = test::sheetModel(test::al1060Scene(FollowerPressureControl::PoleRise));
   IncrementLoad load;
   load.increment = 1;
   load.control_increment = 5.0;  // large enough for r2 and r3 < 1
@@ -113,11 +113,11 @@ TEST(SheetStepLimits, R2AndR3ScaleTheTrialToTheirLimits) {
 // Reference: uniform membrane strain eps = ln(1 + s/L), plane strain (eps_theta = 0):
 // sigma_s = E/(1 - nu^2) eps, sigma_theta = nu sigma_s; tolerance 1e-9 relative.
 TEST(SheetStepLimits, PrescribedDisplacementStretchesAStrip) {
-  SceneParameters scene = test::elasticPlateScene(20, 0.5, 8, FollowerPressureControl::None);
-  scene.sheet->axisymmetric = false;
-  scene.sheet->clamped_edge = false;
-  scene.sheet->prescribed = {{0, 1, 0.0}, {8, 0, 1.0}};
-  SheetModel model(scene);
+  test::SheetScene scene = test::elasticPlateScene(20, 0.5, 8, FollowerPressureControl::None);
+  scene.sheet.axisymmetric = false;
+  scene.sheet.clamped_edge = false;
+  scene.sheet.prescribed = {{0, 1, 0.0}, {8, 0, 1.0}};
+  SheetModel model = test::sheetModel(scene);
   IncrementLoad load;
   load.increment = 1;
   load.stroke_increment = 2e-3;

@@ -5,7 +5,11 @@
 - a message, enum or enum value without a doc comment is rejected likewise;
 - a nested message, an enum and a oneof come out in the tables, sections in the order the root
   message reaches them, with the required fields marked and trailing comments read;
-- --check on a stale file exits 1 with a diff and the refresh command, on a fresh one 0.
+- --check on a stale file exits 1 with a diff and the refresh command, on a fresh one 0;
+- several files: a type of another file resolves through the package scopes, an extension
+  (`extend`) and an extension range need their doc comments, the extensions come out with their
+  numbers in their file's section and in the extended message's, a message name declared in two
+  files is an error.
 """
 import contextlib
 import io
@@ -140,6 +144,71 @@ class RendersTheTables(unittest.TestCase):
         order = [self.text.index(h) for h in ("## Scene\n", "## Scene.Inner\n", "## Leaf\n")]
         self.assertEqual(order, sorted(order))
         self.assertIn("Used as: `Scene.leaf`.", self.text)
+
+
+ROOT = GOOD.replace("  Inner inner = 2;", "  // The bodies. Extension numbers 100 and above.\n  extensions 100 to max;\n  Inner inner = 2;")
+
+BODY = """\
+syntax = "proto2";
+package demo.body;
+import "demo.proto";
+
+// A body of the scene.
+message Body {
+  // Mass of the body. Unit: kg. Default: 1. Range: (0, inf).
+  optional double mass = 1;
+  // Its leaf. Unit: none. Default: absent. Range: a Leaf block.
+  optional Leaf leaf = 2;
+}
+
+extend demo.Scene {
+  // The scene's body. Unit: none. Required. Range: a Body block.
+  optional Body body = 100;
+}
+"""
+
+
+class SeveralFiles(unittest.TestCase):
+    def setUp(self):
+        self.schemas = [docs.parse_schema(ROOT, "demo.proto"), docs.parse_schema(BODY, "body.proto")]
+        self.text = docs.render(self.schemas)
+
+    def test_types_resolve_across_the_files(self):
+        body = self.schemas[1].messages[0]
+        self.assertEqual({f.name: f.resolved for f in body.fields}["leaf"], "Leaf")
+        self.assertEqual(self.schemas[1].extensions[0].resolved_extendee, "Scene")
+        self.assertIn("| `leaf` | [Leaf](#leaf) | Its leaf. | none | absent | a Leaf block |", self.text)
+
+    def test_extensions_come_out_with_their_numbers(self):
+        self.assertIn("## File body.proto\n", self.text)
+        self.assertIn("| `[demo.body.body]` | 100 | [Scene](#scene) | [Body](#body) | The scene's body. "
+                      "| none | **required** | a Body block |", self.text)
+        self.assertIn("Extensions `100 to max`: The bodies. Extension numbers 100 and above.", self.text)
+        self.assertIn("| `[demo.body.body]` | 100 | [Body](#body) | [body.proto](#file-bodyproto) |",
+                      self.text)
+        self.assertIn("Used as: `[demo.body.body]` (extension 100 of Scene).", self.text)
+        order = [self.text.index(h) for h in ("## File demo.proto\n", "## Scene\n",
+                                              "## File body.proto\n", "## Body\n")]
+        self.assertEqual(order, sorted(order))
+
+    def test_an_extension_without_doc_is_named(self):
+        message = schema_error(BODY.replace("  // The scene's body. Unit: none. Required. Range: a Body block.\n", ""))
+        line = BODY.splitlines().index("  optional Body body = 100;")
+        self.assertIn(f"demo.proto:{line}: extension demo.body.body of demo.Scene has no doc comment", message)
+
+    def test_an_extension_range_without_doc_is_named(self):
+        message = schema_error(ROOT.replace("  // The bodies. Extension numbers 100 and above.\n", ""))
+        self.assertIn("extensions 100 to max of Scene has no doc comment", message)
+
+    def test_a_name_in_two_files_and_an_unknown_type_are_errors(self):
+        again = docs.parse_schema('syntax = "proto2";\npackage demo.other;\n'
+                                  '// Another leaf.\nmessage Leaf {\n}\n', "other.proto")
+        with self.assertRaises(docs.SchemaError) as caught:
+            docs.link([docs.parse_schema(ROOT, "demo.proto"), again])
+        self.assertIn("other.proto:4: Leaf is also declared in demo.proto", str(caught.exception))
+        with self.assertRaises(docs.SchemaError) as caught:
+            docs.link([docs.parse_schema(BODY, "body.proto")])
+        self.assertIn("field Body.leaf: type Leaf is declared in none of the files", str(caught.exception))
 
 
 class CheckOption(unittest.TestCase):
