@@ -11,9 +11,12 @@ install(TARGETS flexdie_base flexdie_proto flexdie_protocol EXPORT flexdieTarget
 # Their headers, included as "base/X.hpp", "protocol/X.hpp" and "coupling.pb.h".
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/base ${PROJECT_SOURCE_DIR}/protocol
         DESTINATION ${FLEXDIE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.hpp")
-install(FILES ${PROJECT_BINARY_DIR}/proto/coupling.pb.h ${PROJECT_BINARY_DIR}/proto/scene.pb.h
-              ${PROJECT_BINARY_DIR}/proto/run_record.pb.h
-        DESTINATION ${FLEXDIE_INSTALL_INCLUDEDIR})
+# The schemas: the wire, the scene and its participant blocks, the bodies of flexdie's own
+# participants (extensions of flexdie.scene.Participant) and run.json.
+set(flexdie_schemas coupling participant scene sheet die spring_chain run_record)
+list(TRANSFORM flexdie_schemas APPEND ".pb.h" OUTPUT_VARIABLE flexdie_schema_headers)
+list(TRANSFORM flexdie_schema_headers PREPEND "${PROJECT_BINARY_DIR}/proto/")
+install(FILES ${flexdie_schema_headers} DESTINATION ${FLEXDIE_INSTALL_INCLUDEDIR})
 
 # The programs. An installed coupler finds its siblings through {bin} and the Python modules
 # and tools in ../share/flexdie (coupler/main.cpp).
@@ -25,11 +28,13 @@ endif()
 
 # The schemas, their Python bindings (python/CMakeLists.txt adds the flexdie package to the
 # same folder) and the report tool the coupler runs for `output { plots: true }`.
-install(FILES ${PROJECT_SOURCE_DIR}/proto/coupling.proto ${PROJECT_SOURCE_DIR}/proto/scene.proto
-              ${PROJECT_SOURCE_DIR}/proto/run_record.proto
-        DESTINATION ${FLEXDIE_INSTALL_DATADIR}/proto)
-install(FILES ${FLEXDIE_PYTHON_DIR}/coupling_pb2.py ${FLEXDIE_PYTHON_DIR}/scene_pb2.py
-        DESTINATION ${FLEXDIE_INSTALL_PYTHONDIR})
+list(TRANSFORM flexdie_schemas APPEND ".proto" OUTPUT_VARIABLE flexdie_schema_files)
+list(TRANSFORM flexdie_schema_files PREPEND "${PROJECT_SOURCE_DIR}/proto/")
+install(FILES ${flexdie_schema_files} DESTINATION ${FLEXDIE_INSTALL_DATADIR}/proto)
+set(flexdie_python_schemas coupling participant scene sheet die spring_chain)
+list(TRANSFORM flexdie_python_schemas APPEND "_pb2.py" OUTPUT_VARIABLE flexdie_python_modules)
+list(TRANSFORM flexdie_python_modules PREPEND "${FLEXDIE_PYTHON_DIR}/")
+install(FILES ${flexdie_python_modules} DESTINATION ${FLEXDIE_INSTALL_PYTHONDIR})
 install(PROGRAMS ${PROJECT_SOURCE_DIR}/tools/flexdie_report.py
         DESTINATION ${FLEXDIE_INSTALL_DATADIR}/tools)
 

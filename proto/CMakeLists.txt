@@ -1,6 +1,8 @@
-# flexdie_proto: generated C++ for the wire protocol (coupling.proto) and the scene schema
-# (scene.proto). Only protocol/ links it.
-protobuf_generate_cpp(FLEXDIE_PROTO_SRCS FLEXDIE_PROTO_HDRS coupling.proto scene.proto run_record.proto)
+# flexdie_proto: generated C++ for the wire protocol (coupling.proto), the scene schema
+# (scene.proto, participant.proto) and the bodies of flexdie's own participants (sheet.proto,
+# die.proto, spring_chain.proto). Only protocol/ links it.
+protobuf_generate_cpp(FLEXDIE_PROTO_SRCS FLEXDIE_PROTO_HDRS coupling.proto participant.proto
+                      scene.proto sheet.proto die.proto spring_chain.proto run_record.proto)
 add_library(flexdie_proto ${FLEXDIE_PROTO_SRCS} ${FLEXDIE_PROTO_HDRS})
 add_library(flexdie::proto ALIAS flexdie_proto)
 set_target_properties(flexdie_proto PROPERTIES EXPORT_NAME proto)  # flexdie::proto when installed

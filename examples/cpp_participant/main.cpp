@@ -18,6 +18,7 @@
 #include "base/CoupledParticipant.hpp"
 #include "base/Error.hpp"
 #include "protocol/ParticipantProcess.hpp"
+#include "protocol/SpringChainBlock.hpp"
 
 namespace {
 
@@ -135,10 +136,7 @@ int main(int argc, char** argv) {
       argc, argv, "example-spring-chain", "",
       [](const flexdie::SceneParameters& scene,
          const std::string& role) -> std::unique_ptr<flexdie::CoupledParticipant> {
-        for (const auto& chain : scene.spring_chains)
-          if (chain.role == role) return std::make_unique<SpringChain>(chain);
-        throw flexdie::UserError("scene '" + scene.source_file +
-                                 "' has no spring_chain with role '" + role +
-                                 "'; pass --role ROLE of one of its spring_chain blocks");
+        // Its body, [flexdie.stand_in.spring_chain] { ... } in the participant's block.
+        return std::make_unique<SpringChain>(flexdie::readSpringChainBlock(scene.source_file, role));
       });
 }

@@ -13,6 +13,7 @@
 
 #include "base/Error.hpp"
 #include "protocol/SceneLoader.hpp"
+#include "protocol/SpringChainBlock.hpp"
 #include "tests/fixtures/SpringChain.hpp"
 
 namespace flexdie {
@@ -21,9 +22,9 @@ namespace {
 namespace fs = std::filesystem;
 
 const SpringChainParameters& left() {
-  static const SceneParameters scene =
-      loadScene(std::string(FLEXDIE_SOURCE_DIR) + "/cases/spring_chains.textproto");
-  return scene.spring_chains.at(0);
+  static const SpringChainParameters chain =
+      readSpringChainBlock(std::string(FLEXDIE_SOURCE_DIR) + "/cases/spring_chains.textproto", "left");
+  return chain;
 }
 
 IncrementLoad load(long increment) { return {increment, 0.05, 0, 0, 1.0}; }

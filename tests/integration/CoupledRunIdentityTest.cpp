@@ -27,7 +27,9 @@
 #include "coupler/InterfaceSolveObserver.hpp"
 #include "coupler/InterfaceSystem.hpp"
 #include "die_efgm/DieModel.hpp"
+#include "protocol/DieBlock.hpp"
 #include "protocol/SceneLoader.hpp"
+#include "protocol/SheetBlock.hpp"
 #include "sheet_fem/SheetModel.hpp"
 
 namespace flexdie {
@@ -89,8 +91,8 @@ double runThreeProcesses(const fs::path& folder) {
 // The in-process run of the scene's sheet and die; returns its wall time [s].
 double runInOneProcess(InProcessTransport transport, const fs::path& folder, long& increments) {
   const SceneParameters scene = loadScene(kScene);
-  SheetModel sheet(scene);
-  DieModel die(scene);
+  SheetModel sheet(readSheetBlock(kScene, "sheet"), scene);
+  DieModel die(readDieBlock(kScene, "die"), scene);
   const auto start = std::chrono::steady_clock::now();
   increments = runInProcess(scene, {{"sheet", &sheet}, {"die", &die}}, transport, folder.string());
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -264,8 +266,8 @@ IdentityRun runCoarseSceneA(int equilibrium_iterations, std::optional<long> incr
   SceneParameters scene = loadScene(kScene);
   scene.numerics.equilibrium_iterations = equilibrium_iterations;
   scene.end.increments = increments;
-  SheetModel sheet(scene);
-  DieModel die(scene);
+  SheetModel sheet(readSheetBlock(kScene, "sheet"), scene);
+  DieModel die(readDieBlock(kScene, "die"), scene);
   MonolithicComparison comparison(sheet, die);
   IdentityRun run;
   run.increments = runInProcess(scene, {{"sheet", &sheet}, {"die", &die}},

@@ -31,15 +31,19 @@ TOLERANCE = 1e-10
 # the step is cut by the left chain (the example) in 29 increments and by the right one in 21.
 SCENE = """
 name: "{name}"
-spring_chain {{
-  role: "left"  nodes: 8  x0: 0.0  spacing: 1.0  stiffness: 100.0  cubic: 40.0
-  interface_nodes: 2  driven: true  elongation_increment_limit: 0.002
-  command: "{left}"
+participant {{
+  role: "left"  command: "{left}"
+  [flexdie.stand_in.spring_chain] {{
+    nodes: 8  x0: 0.0  spacing: 1.0  stiffness: 100.0  cubic: 40.0
+    interface_nodes: 2  driven: true  elongation_increment_limit: 0.002
+  }}
 }}
-spring_chain {{
-  role: "right"  nodes: 6  x0: 12.0  spacing: -1.0  stiffness: 60.0  cubic: 10.0
-  interface_nodes: 2  driven: false  elongation_increment_limit: 0.0036
-  command: "{{python}}"  command: "{python_chain}"
+participant {{
+  role: "right"  command: "{{python}}"  command: "{python_chain}"
+  [flexdie.stand_in.spring_chain] {{
+    nodes: 6  x0: 12.0  spacing: -1.0  stiffness: 60.0  cubic: 10.0
+    interface_nodes: 2  driven: false  elongation_increment_limit: 0.0036
+  }}
 }}
 tie {{ first: "left.end"  second: "right.end"  stiffness: 50.0 }}
 loading {{ control: STROKE  trial_increment: 0.05 }}

@@ -22,13 +22,15 @@ import numpy as np
 import zmq
 
 import coupling_pb2 as wire
+import sheet_pb2
+import spring_chain_pb2
 from flexdie import participant as fp
 from flexdie.participant import Kind
 
 SOURCE = os.environ.get("FLEXDIE_SOURCE",
                         os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
 N, M = 2, 3  # interface DOFs and points of the test participant
-V = fp.PROTOCOL_VERSION  # 4
+V = fp.PROTOCOL_VERSION  # 5
 
 
 def test_geometry():
@@ -450,6 +452,17 @@ class OwnMessages(ClientTest):
         self.assertIn("message from 'left' at increment 1: condensed.g[1] is not finite (nan)",
                       str(caught.exception))
 
+    def test_a_negative_surface_thickness(self):
+        client = self.first_request()
+        geometry = fp.geometry([(3.0, 0.0), (3.5, 0.0), (4.0, 0.0)],
+                               fp.sparse((2 * M, N), [0, 2, 2, 4], [0, 0, 1, 1],
+                                         [1.0, 0.5, 0.5, 1.0]),
+                               surfaces=[("end", range(M), +1, -0.5)])
+        with self.assertRaises(fp.ProtocolError) as caught:
+            client.reply(fp.condensed(np.eye(N), [0.0, 0.0], geometry))
+        self.assertIn("condensed.geometry.surfaces['end'].thickness = -0.5 must be finite and >= 0",
+                      str(caught.exception))
+
     def test_a_wrong_size_of_s(self):
         client = self.first_request()
         with self.assertRaises(fp.ProtocolError) as caught:
@@ -507,6 +520,9 @@ class Builders(unittest.TestCase):
         self.assertEqual(list(g.points), [1.0, 2.0])
         self.assertEqual((g.g.rows, g.g.cols, list(g.g.values)), (2, 1, [1.0]))
         self.assertEqual((g.surfaces[0].name, g.surfaces[0].outward_side), ("end", -1))
+        self.assertEqual(g.surfaces[0].thickness, 0.0)  # a bulk body unless told
+        thin = fp.geometry([(1.0, 2.0)], [[1.0], [0.0]], surfaces=[("face", [0], 1, 0.8)])
+        self.assertEqual(thin.surfaces[0].thickness, 0.8)
 
 
 class SceneAndCommandLine(unittest.TestCase):
@@ -519,21 +535,60 @@ class SceneAndCommandLine(unittest.TestCase):
         return path
 
     def test_a_mistyped_field_names_file_line_and_column(self):
-        path = self.scene_file('name: "s"\nspring_chain {\n  role: "a"\n  stiffnes: 1\n}\n')
+        path = self.scene_file('name: "s"\nparticipant {\n  role: "a"\n  rol: "b"\n}\n')
         with self.assertRaises(fp.Error) as caught:
             fp.load_scene(path)
         self.assertIn(path + ":4:", str(caught.exception))
+        self.assertIn("rol", str(caught.exception))
+
+    def test_a_mistyped_field_inside_a_known_body_names_file_line_and_column(self):
+        path = self.scene_file('name: "s"\nparticipant {\n  role: "a"\n'
+                               '  [flexdie.stand_in.spring_chain] {\n    stiffnes: 1\n  }\n}\n')
+        with self.assertRaises(fp.Error) as caught:
+            fp.load_scene(path)
+        self.assertIn(path + ":5:", str(caught.exception))
         self.assertIn("stiffnes", str(caught.exception))
 
-    def test_the_own_block_and_its_defaults(self):
-        scene = fp.load_scene(self.scene_file(
-            'name: "s"\nspring_chain { role: "a" stiffness: 7 }\nspring_chain { role: "b" }\n'))
-        block = fp.scene_block(scene, "spring_chain", "a")
+    def test_the_own_body_and_its_defaults(self):
+        path = self.scene_file(
+            'name: "s"\n'
+            'participant { role: "a" [flexdie.stand_in.spring_chain] { stiffness: 7 } }\n'
+            'participant { role: "b" [flexdie.stand_in.spring_chain] { } }\n'
+            'participant { role: "c" [flexdie.sheet.sheet] { thickness: 1 } }\n'
+            'participant { role: "d" }\n')
+        scene = fp.load_scene(path)
+        block = fp.body(scene, "a", spring_chain_pb2.spring_chain, path)
         self.assertEqual(fp.value(block, "stiffness", 100.0), 7.0)
         self.assertEqual(fp.value(block, "cubic", 0.5), 0.5)
+        self.assertEqual(fp.body(scene, "c", sheet_pb2.sheet).thickness, 1.0)
         with self.assertRaises(fp.Error) as caught:
-            fp.scene_block(scene, "spring_chain", "c")
-        self.assertIn("the scene has no spring_chain block with role 'c'", str(caught.exception))
+            fp.body(scene, "e", spring_chain_pb2.spring_chain, path)
+        self.assertIn(f"{path}: the scene has no participant with role 'e'", str(caught.exception))
+        with self.assertRaises(fp.Error) as caught:
+            fp.body(scene, "d", spring_chain_pb2.spring_chain, path)
+        self.assertIn(f"{path}: participant 'd' has no body [flexdie.stand_in.spring_chain] "
+                      "{ ... }", str(caught.exception))
+        with self.assertRaises(fp.Error) as caught:
+            fp.body(scene, "c", spring_chain_pb2.spring_chain, path)
+        self.assertIn("(it holds [flexdie.sheet.sheet])", str(caught.exception))
+
+    def test_a_third_partys_body_is_skipped(self):
+        scene = fp.load_scene(self.scene_file(
+            'name: "s"\nparticipant { role: "m" [acme.membrane.membrane] { tension: 3 '
+            'layer { ply: [1, 2] } } }\n'
+            'participant { role: "a" [flexdie.stand_in.spring_chain] { nodes: 4 } }\n'))
+        self.assertEqual([p.role for p in scene.participant], ["m", "a"])
+        self.assertEqual(fp.body(scene, "a", spring_chain_pb2.spring_chain).nodes, 4)
+
+    def test_a_role_the_scene_lacks_is_an_error(self):
+        path = self.scene_file('name: "s"\nparticipant { role: "left" }\n')
+        err = io.StringIO()
+        with redirect_stderr(err):
+            status = fp.run(lambda client, options: None, "p.py",
+                            ["--connect", "ipc:///tmp/nothing", "--scene", path, "--role", "right"])
+        self.assertEqual(status, 1)
+        self.assertIn(f"p.py (right): error at increment 0: {path}: the scene has no participant "
+                      "with role 'right'", err.getvalue())
 
     def test_help_prints_the_usage_to_stdout_and_returns_0(self):
         out = io.StringIO()
@@ -563,7 +618,7 @@ class SceneAndCommandLine(unittest.TestCase):
 
         coupler = FakeCoupler(script)
         self.addCleanup(coupler.cleanup)
-        path = self.scene_file('name: "s"\nspring_chain { role: "left" }\n')
+        path = self.scene_file('name: "s"\nparticipant { role: "left" }\n')
         err = io.StringIO()
         with redirect_stderr(err):
             status = fp.run(main, "p.py", ["--connect", coupler.endpoint, "--scene", path,
@@ -590,7 +645,7 @@ class SceneAndCommandLine(unittest.TestCase):
 
         coupler = FakeCoupler(script)
         self.addCleanup(coupler.cleanup)
-        path = self.scene_file('name: "s"\nspring_chain { role: "left" }\n')
+        path = self.scene_file('name: "s"\nparticipant { role: "left" }\n')
         err = io.StringIO()
         with redirect_stderr(err):
             status = fp.run(main, "p.py", ["--connect", coupler.endpoint, "--scene", path,
