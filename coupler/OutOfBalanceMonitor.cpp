@@ -17,11 +17,13 @@ std::vector<std::string> OutOfBalanceMonitor::observe(long increment, const std:
     char value[32];
     std::snprintf(value, sizeof value, "%.3g", it->second);
     issued.push_back("participant '" + role + "' reports residual_norm = " + value +
-                     " at increment " + std::to_string(increment) + ", above " +
+                     " at increment " + std::to_string(increment) + " (above " +
                      std::to_string(int(kBound * 100)) +
-                     " %: the run is out of equilibrium there (a participant that does not "
-                     "correct its own out-of-balance force drifts so: docs/protocol.md, \"The "
-                     "residual-force correction\")");
+                     " %, reported once): its out-of-balance force is that fraction of its force "
+                     "scale there. A participant that does not remove its own out-of-balance "
+                     "force (docs/protocol.md, \"The residual-force correction\") shows this; "
+                     "so do the first steps of a body whose forces are still small, and a state "
+                     "near a breakdown");
   }
   for (const auto& w : issued) warnings_.push_back(w);
   return issued;

@@ -15,8 +15,10 @@ namespace flexdie {
 
 class OutOfBalanceMonitor {
  public:
-  // |R| / max(|f_ext|, |f_int|) above this is far beyond what a corrected static-explicit step
-  // leaves (scenes A and B: at most 1.3 %).
+  // |R| / max(|f_ext|, |f_int|) above this is beyond what a corrected static-explicit step
+  // leaves in a body carrying its load (scene A: at most 1.3 %; scene B's sheet exceeds it in
+  // about 140 of its 3571 increments, the hydraulic bulge in its first 89, where the forces are
+  // still small).
   static constexpr double kBound = 0.05;
 
   // After a committed increment: `role`'s summary (without the time.* keys). Returns the
