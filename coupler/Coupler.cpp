@@ -39,7 +39,9 @@ Coupler::Coupler(SceneParameters scene, CouplerOptions options)
   if (!scene_.contacts.empty())
     contact_ = std::make_unique<NodeToSegmentContact>(scene_);
   std::filesystem::create_directories(options_.output_folder);
-  history_ = std::make_unique<HistoryWriter>(options_.output_folder + "/history.csv");
+  std::vector<std::string> roles;
+  for (const auto& p : scene_.participants) roles.push_back(p.role);
+  history_ = std::make_unique<HistoryWriter>(options_.output_folder + "/history.csv", roles);
   paraview_ = std::make_unique<ParaViewCollection>(options_.output_folder, scene_.name);
 }
 

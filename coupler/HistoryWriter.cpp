@@ -6,33 +6,37 @@ namespace flexdie {
 namespace {
 const char* const kQuantities[] = {"stroke", "pressure", "h", "piston_force", "pole_thickness"};
 // After r_min, limit, residual_norm (the largest participant's out-of-balance force relative to
-// its external force): the physical checks of the coupled runs.
+// its force scale) and the participants' own (residual_norm.<role>): the physical checks of
+// the coupled runs.
 const char* const kChecks[] = {
-    "residual_norm.sheet", "residual_norm.die", "contact_force_z", "contact.max_penetration",
-    "contact.active", "contact.chatter", "sheet_volume_change", "die_volume_change",
-    "die_mean_pressure", "die_min_jacobian", "seconds.increment", "seconds.sheet", "seconds.die",
-    // The coupling itself: contact states and re-solves, the interface system's size and 1-norm
-    // condition (output.coupling_study), the bytes the coupler moved and its time solving and
-    // waiting.
+    "contact_force_z", "contact.max_penetration", "contact.active", "contact.chatter",
+    "sheet_volume_change", "die_volume_change", "die_mean_pressure", "die_min_jacobian",
+    "seconds.increment"};
+// After each participant's seconds.<role>: the coupling itself: contact states and re-solves, the
+// interface system's size and 1-norm condition (output.coupling_study), the bytes the coupler
+// moved and its time solving and waiting; the equilibrium iteration (the largest residual norm
+// of the committed trial step before it, corrections kept, whether all were undone and whether
+// because a participant could not apply one, its time); 1 while the die factorises by LDL^T (or
+// LU), its tangent found indefinite (DieModel::factorize).
+const char* const kCoupling[] = {
     "contact.slipping", "contact.resolves", "interface.unknowns", "interface.condition",
     "bytes.increment", "seconds.interface_solve", "seconds.coupler_waiting",
-    // The equilibrium iteration: the largest residual norm of the committed trial step before
-    // it, corrections kept, whether all were undone and whether because a participant could not
-    // apply one (diverged), its time.
     "residual_norm.committed", "equilibrium.corrections", "equilibrium.reverted",
-    "equilibrium.diverged", "seconds.equilibrium",
-    // 1 while the die factorises by LDL^T (or LU): its tangent, springs included, was found
-    // indefinite (Cholesky is retried every 50 increments, DieModel::factorize).
-    "die_indefinite_tangent",
-    // The interface part of the residual-force correction: |G^T f_c - F| / |G^T f_c| of each
-    // participant at the increment's start (coupler/InterfaceForceCorrection.hpp).
-    "interface_mismatch.sheet", "interface_mismatch.die"};
-}
+    "equilibrium.diverged", "seconds.equilibrium", "die_indefinite_tangent"};
+}  // namespace
 
-HistoryWriter::HistoryWriter(const std::string& path) : file_(path), path_(path) {
+HistoryWriter::HistoryWriter(const std::string& path, const std::vector<std::string>& roles)
+    : file_(path), path_(path) {
   if (!file_) throw UserError("cannot write '" + path + "': check the output folder's permissions");
+  for (const auto& role : roles) columns_.push_back("residual_norm." + role);
+  columns_.insert(columns_.end(), std::begin(kChecks), std::end(kChecks));
+  for (const auto& role : roles) columns_.push_back("seconds." + role);
+  columns_.insert(columns_.end(), std::begin(kCoupling), std::end(kCoupling));
+  // The interface part of the residual-force correction: |G^T f_c - F| / |G^T f_c| of each
+  // participant at the increment's start (coupler/InterfaceForceCorrection.hpp).
+  for (const auto& role : roles) columns_.push_back("interface_mismatch." + role);
   file_ << "increment,stroke,pressure,h,piston_force,pole_thickness,r_min,limit,residual_norm";
-  for (const char* q : kChecks) file_ << ',' << q;
+  for (const auto& c : columns_) file_ << ',' << c;
   file_ << '\n';
   file_.flush();
 }
@@ -50,7 +54,7 @@ void HistoryWriter::write(long increment, const std::map<std::string, double>& s
     if (c == ',' || c == '"') c = ';';
   file_ << ',' << r_min << ',' << quoted << ',';
   if (const auto it = summary.find("residual_norm"); it != summary.end()) file_ << it->second;
-  for (const char* q : kChecks) {
+  for (const auto& q : columns_) {
     file_ << ',';
     if (const auto it = summary.find(q); it != summary.end()) file_ << it->second;
   }

@@ -37,17 +37,17 @@ class FlexdieRun(unittest.TestCase):
         self.assertEqual(list(history[0].keys()),
                          ["increment", "stroke", "pressure", "h", "piston_force",
                           "pole_thickness", "r_min", "limit", "residual_norm",
-                          "residual_norm.sheet", "residual_norm.die", "contact_force_z",
+                          "residual_norm.left", "residual_norm.right", "contact_force_z",
                           "contact.max_penetration", "contact.active", "contact.chatter",
                           "sheet_volume_change", "die_volume_change", "die_mean_pressure",
-                          "die_min_jacobian", "seconds.increment", "seconds.sheet",
-                          "seconds.die", "contact.slipping", "contact.resolves",
+                          "die_min_jacobian", "seconds.increment", "seconds.left",
+                          "seconds.right", "contact.slipping", "contact.resolves",
                           "interface.unknowns", "interface.condition", "bytes.increment",
                           "seconds.interface_solve", "seconds.coupler_waiting",
                           "residual_norm.committed", "equilibrium.corrections",
                           "equilibrium.reverted", "equilibrium.diverged",
                           "seconds.equilibrium", "die_indefinite_tangent",
-                          "interface_mismatch.sheet", "interface_mismatch.die"])
+                          "interface_mismatch.left", "interface_mismatch.right"])
         self.assertEqual(history[0]["h"], "")  # the stand-in has no bulge height
         record = json.load(open(os.path.join(out, "run.json")))
         self.assertTrue(record["completed"])
