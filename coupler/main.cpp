@@ -19,6 +19,7 @@
 #include "coupler/ProcessLauncher.hpp"
 #include "protocol/ParticipantAdmission.hpp"
 #include "protocol/ParticipantProcess.hpp"
+#include "protocol/PrintableText.hpp"
 #include "protocol/RunRecordWriter.hpp"
 #include "protocol/SceneLoader.hpp"
 #include "protocol/ZmqChannel.hpp"
@@ -199,7 +200,15 @@ int main(int argc, char** argv) {
       for (const auto& p : scene.participants)
         if (const std::string why = launcher.failureOf(p.role); !why.empty())
           throw UserError("participant '" + p.role + "' stopped before connecting: " + why);
-      if (auto channel = hub->accept(0.2)) admission->admit(std::move(channel));
+      if (auto channel = hub->accept(0.2)) {
+        const std::string peer = channel->peer();
+        if (const std::string dropped = admission->admit(std::move(channel)); !dropped.empty()) {
+          std::cerr << "flexdie-coupler: dropped a message from '" << printableText(peer, 64)
+                    << "' in the handshake: " << printableText(dropped, 300)
+                    << " (the run goes on waiting for its participants)" << std::endl;
+          hub->forget(peer);
+        }
+      }
       const double waited =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       if (!admission->complete() && waited > handshake_timeout) {
@@ -210,6 +219,7 @@ int main(int argc, char** argv) {
                         hub->endpoint() + "; start them with --connect " + hub->endpoint());
       }
     }
+    hub->closeAdmission();
     coupler->setParticipants(admission->participants());
     const long increments = coupler->run();
     writeRunRecord(coupler->record(true, "end condition reached"), folder + "/run.json");
@@ -231,7 +241,7 @@ int main(int argc, char** argv) {
       // write it (tag "stop") before they exit. The receiver names the increment itself.
       coupler->abortAll(e.what(),
                         dynamic_cast<const NumericalBreakdown*>(&e) ? "stop" : "");
-      writeRunRecord(coupler->record(false, message), run_folder + "/run.json");
+      writeRunRecord(coupler->record(false, printableText(message, 4000)), run_folder + "/run.json");
     }
     launcher.waitAll(3.0);
     launcher.terminateAll(2.0);

@@ -28,15 +28,25 @@ std::string ParticipantAdmission::refusal(const wire::Hello& hello) const {
   return {};
 }
 
-void ParticipantAdmission::admit(std::unique_ptr<Channel> channel) {
-  const wire::Envelope e = channel->receive(handshake_timeout_s_);
-  if (!e.has_hello()) throw UserError("'" + channel->peer() + "' did not start with Hello");
+std::string ParticipantAdmission::admit(std::unique_ptr<Channel> channel) {
+  wire::Envelope e;
+  try {
+    e = channel->receive(handshake_timeout_s_);
+  } catch (const UserError& malformed) {  // not an Envelope, another version or sender, ...
+    return malformed.what();
+  } catch (const PeerLost& lost) {
+    return lost.what();
+  }
+  if (!e.has_hello()) return "'" + channel->peer() + "' did not start with Hello";
   const auto& hello = e.hello();
   if (const std::string refused = refusal(hello); !refused.empty()) {
     wire::Envelope abort;
     abort.mutable_abort()->set_reason(refused);
-    channel->send(abort, 0);
-    throw UserError("handshake refused: " + refused);
+    try {
+      channel->send(abort, 0);
+    } catch (const PeerLost&) {
+    }
+    return "handshake refused: " + refused;
   }
   channel->setPeerShape({hello.interface_dofs(),
                          static_cast<unsigned>(hello.geometry().points_size() / 2), true});
@@ -46,10 +56,13 @@ void ParticipantAdmission::admit(std::unique_ptr<Channel> channel) {
   channel->send(welcome, 0);
   admitted_[hello.role()] = std::make_unique<RemoteParticipant>(
       std::move(channel), hello.role(), hello.software(), reply_timeout_s_);
+  return {};
 }
 
 void ParticipantAdmission::admitAll(std::vector<std::unique_ptr<Channel>> channels) {
-  for (auto& channel : channels) admit(std::move(channel));
+  for (auto& channel : channels)
+    if (const std::string dropped = admit(std::move(channel)); !dropped.empty())
+      throw UserError(dropped);
   if (!complete()) throw UserError("participant '" + missingRoles().front() + "' never said Hello");
 }
 

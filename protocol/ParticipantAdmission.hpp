@@ -1,7 +1,9 @@
 // The handshake (docs/protocol.md, "Sequence"): each participant's first message on its channel
 // is Hello; the coupler checks its role (one of the scene's, not connected yet) and run id and
-// answers at once with Welcome (run id, output folder), or with Abort naming the refusal, and
-// throws. An admitted participant becomes a RemoteParticipant, its channel sized by its Hello
+// answers at once with Welcome (run id, output folder). A channel whose first message is not a
+// valid Hello of a missing role with the coupler's run id is dropped, never obeyed: admit()
+// returns why (a well-formed Hello is answered with Abort naming the refusal first), and the
+// handshake goes on waiting for the scene's roles. An admitted participant becomes a RemoteParticipant, its channel sized by its Hello
 // (n interface DOFs, m points). The run starts when every role of the scene is admitted.
 #pragma once
 
@@ -22,8 +24,10 @@ class ParticipantAdmission {
                        std::string output_folder);
 
   // Receives one participant's Hello (waiting up to numerics.handshake_timeout_s) and answers.
-  void admit(std::unique_ptr<Channel> channel);
-  // admit() for each channel, then checks that every role arrived.
+  // Returns "" when the participant is admitted, else why its channel was dropped.
+  std::string admit(std::unique_ptr<Channel> channel);
+  // admit() for each channel (in one process: a dropped channel is an error), then checks that
+  // every role arrived.
   void admitAll(std::vector<std::unique_ptr<Channel>> channels);
   bool complete() const { return missingRoles().empty(); }
   std::vector<std::string> missingRoles() const;  // in the scene's order

@@ -1,10 +1,12 @@
 #include "protocol/ZmqChannel.hpp"
 
 #include <chrono>
+#include <cstdio>
 #include <cstring>
 #include <thread>
 
 #include "base/Error.hpp"
+#include "protocol/PrintableText.hpp"
 
 namespace flexdie {
 
@@ -132,6 +134,16 @@ void ZmqRouterHub::pump(int timeout_ms) {
     if (!socket_.recv(id, zmq::recv_flags::dontwait)) break;
     (void)socket_.recv(body);
     const std::string peer = id.to_string();
+    if (admission_closed_ && !handed_out_.count(peer)) {
+      if (strangers_.insert(peer).second)
+        std::fprintf(stderr,
+                     "flexdie-coupler: dropped a message from '%s' (%zu bytes): not a "
+                     "participant of this run (further ones from it are dropped silently)\n",
+                     printableText(peer, 64).c_str(), body.size());
+      item.revents = 0;
+      pollFor(item, 0);
+      continue;
+    }
     const int fd = zmq_msg_get(body.handle(), ZMQ_SRCFD);  // -1 where there is no fd (inproc)
     if (fd >= 0) peer_of_fd_[fd] = peer;
     queues_[peer].push_back(body.to_string());
@@ -172,6 +184,11 @@ std::unique_ptr<Channel> ZmqRouterHub::accept(double timeout_s) {
     if (waited > timeout_s) return nullptr;
     pump(50);
   }
+}
+
+void ZmqRouterHub::forget(const std::string& peer) {
+  handed_out_.erase(peer);
+  queues_.erase(peer);
 }
 
 void ZmqRouterHub::sendTo(const std::string& peer, const std::string& bytes) {

@@ -50,6 +50,12 @@ class ZmqRouterHub {
   // Waits up to timeout_s for a peer not seen before; returns its channel (whose first message,
   // its Hello, is already queued), or nullptr on timeout.
   std::unique_ptr<Channel> accept(double timeout_s);
+  // The peer's channel was dropped in the handshake: forget it, so that a later Hello under the
+  // same routing id (the participant restarted) is accepted anew.
+  void forget(const std::string& peer);
+  // The handshake is over: from now on a message from a peer without a channel is dropped (and
+  // named once on stderr, escaped) instead of queued.
+  void closeAdmission() { admission_closed_ = true; }
 
   // Used by the hub's channels.
   void sendTo(const std::string& peer, const std::string& bytes);
@@ -68,6 +74,8 @@ class ZmqRouterHub {
   std::string endpoint_;
   std::map<std::string, std::deque<std::string>> queues_;
   std::set<std::string> handed_out_;
+  bool admission_closed_ = false;
+  std::set<std::string> strangers_;  // named on stderr already
   std::map<int, std::string> peer_of_fd_;
   std::map<std::string, std::string> failures_;
   std::function<std::string(const std::string&)> probe_;

@@ -169,14 +169,46 @@ class MalformedMessages(unittest.TestCase):
         c.symmetric = True
         return e
 
-    def test_wrong_protocol_version_is_rejected_in_the_handshake(self):
-        coupler, endpoint = self.start_coupler()
+    def test_wrong_protocol_version_is_dropped_in_the_handshake(self):
+        # Dropped and named, never obeyed: the coupler goes on waiting for a valid Hello of
+        # 'left' until its handshake timeout, which then names the missing role.
+        coupler, endpoint = self.start_coupler("--handshake-timeout", "2")
         peer = FakePeer(endpoint)
         peer.hello(version=PROTOCOL_VERSION + 1)
         err = self.finish(coupler)
         peer.close()
-        self.assertIn("message from 'left'", err)
+        self.assertIn("dropped a message from 'left' in the handshake: message from 'left'", err)
         self.assertIn("protocol_version is %d" % (PROTOCOL_VERSION + 1), err)
+        self.assertIn("waiting for the participants ( left )", err)
+
+    def test_strangers_are_dropped_and_the_run_goes_on(self):
+        # Garbage under an unknown routing id (binary bytes included) and a Hello of a role the
+        # scene does not have, before the real participant's Hello and again after the
+        # handshake: each is named once, escaped, and the run completes.
+        coupler, endpoint = self.start_coupler()
+        intruder = FakePeer(endpoint, role="intru\x01der")
+        intruder.socket.send(b"\xff\xfe not an envelope")
+        stranger = FakePeer(endpoint, role="right")
+        stranger.hello()
+        refusal = stranger.receive()
+        self.assertTrue(refusal.HasField("abort"))
+        self.assertIn("role 'right' is not a participant", refusal.abort.reason)
+        peer = FakePeer(endpoint)
+        peer.hello()
+        self.assertTrue(peer.receive().HasField("welcome"))
+        self.assertTrue(peer.receive().HasField("begin_increment"))
+        late = b"\x00 again, after the handshake"
+        intruder.socket.send(late)
+        peer.send(wire.Envelope(abort=wire.Abort(reason="test over")), increment=1)
+        _, err = coupler.communicate(timeout=15)
+        for p in (intruder, stranger, peer):
+            p.close()
+        self.assertIn("dropped a message from 'intru\\x01der' in the handshake", err)
+        self.assertIn("is not a valid flexdie Envelope", err)
+        self.assertIn("dropped a message from 'right' in the handshake: handshake refused", err)
+        self.assertIn("dropped a message from 'intru\\x01der' (%d bytes): not a participant"
+                      % len(late), err)
+        self.assertIn("participant 'left' stopped the run: test over", err)
 
     def run_with_bad_condensed(self, envelope, expected):
         coupler, endpoint = self.start_coupler()

@@ -99,7 +99,7 @@ TEST(ParticipantAdmission, RefusesAnUnknownRoleAndAnotherRunIdWithAnAbort) {
     auto [coupler_end, participant_end] = InprocChannel::makePair(role);
     participant_end->send(hello(role, run_id), 0);
     ParticipantAdmission admission(sheetOnly(), "remote_test", "/tmp/out");
-    expectError([&] { admission.admit(std::move(coupler_end)); }, {"handshake refused: " + refusal});
+    EXPECT_EQ(admission.admit(std::move(coupler_end)), "handshake refused: " + refusal);
     const wire::Envelope abort = participant_end->receive(5.0);
     EXPECT_EQ(abort.abort().reason(), refusal);
     EXPECT_FALSE(admission.complete());
