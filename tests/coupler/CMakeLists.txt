@@ -3,7 +3,7 @@ add_executable(test_coupler InterfaceSystemTest.cpp LocalParticipantTest.cpp
                             ProcessLauncherTest.cpp RMinimumControlTest.cpp)
 target_compile_definitions(test_coupler PRIVATE FLEXDIE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(test_coupler PRIVATE flexdie_coupler flexdie_fixtures GTest::gtest_main)
-gtest_discover_tests(test_coupler)
+gtest_discover_tests(test_coupler PROPERTIES LABELS unit)
 
 # The coupling scheme does not see the wire format: no file of coupler/ includes a generated
 # protobuf header or names a wire:: type (flexdie_coupling cannot, it has no protobuf on its

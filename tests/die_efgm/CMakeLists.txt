@@ -10,7 +10,7 @@ add_executable(test_die_efgm
   RigidRotationTest.cpp
 )
 target_link_libraries(test_die_efgm PRIVATE flexdie_die_efgm GTest::gtest_main)
-gtest_discover_tests(test_die_efgm TEST_PREFIX "die." DISCOVERY_TIMEOUT 30)
+gtest_discover_tests(test_die_efgm TEST_PREFIX "die." DISCOVERY_TIMEOUT 30 PROPERTIES LABELS unit)
 
 if(TARGET benchmark::benchmark)
   add_executable(bench_die_efgm DieBenchmark.cpp)

@@ -1,7 +1,7 @@
 add_executable(test_protocol ChannelTest.cpp RemoteParticipantTest.cpp SceneLoaderTest.cpp)
 target_compile_definitions(test_protocol PRIVATE FLEXDIE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(test_protocol PRIVATE flexdie_protocol GTest::gtest_main)
-gtest_discover_tests(test_protocol)
+gtest_discover_tests(test_protocol PROPERTIES LABELS unit)
 
 # The Python participant client (python/flexdie) against a fake coupler.
 add_test(NAME protocol.python_client

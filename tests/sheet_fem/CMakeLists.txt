@@ -11,7 +11,7 @@ add_executable(test_sheet_fem
 )
 target_link_libraries(test_sheet_fem PRIVATE flexdie_sheet_fem GTest::gtest_main)
 target_include_directories(test_sheet_fem PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-gtest_discover_tests(test_sheet_fem TEST_PREFIX "sheet." DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(test_sheet_fem TEST_PREFIX "sheet." DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 
 # Optional benchmark (Google Benchmark): build/bin/bench_sheet_fem.
 if(TARGET benchmark::benchmark)
