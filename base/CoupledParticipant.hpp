@@ -1,4 +1,4 @@
-// The contract between a solver and the coupling loop (ARCHITECTURE.md, "The interface
+// The contract between a solver and the coupling loop (docs/architecture.md, "The interface
 // currency"). A solver library implements CoupledParticipant in plain C++; the protocol library
 // (protocol/) moves these structs over the wire, so no solver ever sees ZeroMQ or protobuf.
 //

@@ -78,8 +78,8 @@ struct NumericsParameters {
   // force of the committed state condensed (the sheet's tangent assembled again, the die's
   // factorisation reused), solved on the interface and applied in full; all undone unless the
   // largest residual norm ends below the committed trial's. 0 = none, the paper's scheme (the
-  // correction enters the next increment's right-hand side only; docs/validation-coupled.md,
-  // "Equilibrium iterations", for why that stays the default).
+  // correction enters the next increment's right-hand side only); docs/validation-coupled.md,
+  // "Equilibrium iterations".
   int equilibrium_iterations = 0;
 };
 

@@ -14,10 +14,9 @@ namespace flexdie {
 // CHOLMOD as LL^T, so that a matrix that is not positive definite fails instead of yielding
 // an indefinite LDL^T: simplicial up to 300 unknowns (Eigen's wrapper), supernodal above
 // (SupernodalCholesky, on the pre-permuted lower triangle), where its dense BLAS kernels
-// (OpenBLAS, installed by ./flexdie) win: scene A's die (912 unknowns, 2.0e7 flops) factorises
-// in 8.1 ms against 11.8 and solves its 56 interface columns in 1.8 ms against 6.5; at 240
-// unknowns the two are even (best of 30, tests/die_efgm/DieBenchmark.cpp NumericOnly). With the
-// reference BLAS supernodal is the slower one at every size here. The symbolic analysis
+// (OpenBLAS, installed by ./flexdie) win; at about 240 unknowns the two are even
+// (tests/die_efgm/DieBenchmark.cpp NumericOnly; docs/performance.md, "Design choices"). With
+// the reference BLAS supernodal is the slower one at every size here. The symbolic analysis
 // (ordering, elimination tree) is kept and reused while the sparsity pattern does not change:
 // a die or sheet refactorised every increment pays only for the numeric factorisation.
 struct SparseSolver::Backend {

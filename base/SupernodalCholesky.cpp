@@ -44,8 +44,8 @@ SupernodalCholesky::SupernodalCholesky() {
   common_.supernodal = CHOLMOD_SUPERNODAL;
   common_.final_asis = 1;  // keep the supernodal LL^T
   // Relaxed supernodes, 8 times CHOLMOD's default column counts (4, 16, 48) with its default
-  // fractions of explicit zeros: fewer, larger dense blocks for BLAS (scene A's die: 5.2 ->
-  // 3.5-4.3 ms, best of 40).
+  // fractions of explicit zeros: fewer, larger dense blocks for BLAS, a faster factorisation of
+  // the die's tangent.
   common_.nrelax[0] = 32;
   common_.nrelax[1] = 128;
   common_.nrelax[2] = 384;

@@ -7,7 +7,7 @@
 // then with, for each of its entries, the position of the same entry in A's value array. Each
 // factorisation gathers A's values into it and factorises it in its natural order: CHOLMOD then
 // does not permute and transpose A itself (cholmod_factorize on a permuted upper triangle costs
-// one cholmod_ptranspose, 0.7 ms of scene A's die's 4 ms factorisation). The factor is the same
+// one cholmod_ptranspose per factorisation). The factor is the same
 // (same permutation, same elimination tree, same supernodes).
 //
 // solve() solves A X = B; forwardSolve() returns W = L^-1 P B, so that B^T A^-1 B = W^T W with

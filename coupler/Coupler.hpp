@@ -1,4 +1,4 @@
-// The coupler's increment loop (ARCHITECTURE.md): lockstep over all participants,
+// The coupler's increment loop (docs/architecture.md): lockstep over all participants,
 //   BeginIncrement -> Condensed (S_i, g_i, geometry) -> interface solve -> InterfaceIncrement
 //   -> Limits -> r_min = min(1, limits, r_out) -> Commit -> Committed -> history row,
 // until the scene's end condition. From the second increment on, the Condensed comes with the

@@ -1,4 +1,4 @@
-// The interface system of one increment (ARCHITECTURE.md, paper eq. 17 condensed):
+// The interface system of one increment (docs/architecture.md, paper eq. 17 condensed):
 //   [ blockdiag(S_i) + G^T Kc G ] x = g + G^T fc,     G = blockdiag(G_i),
 // where S_i, g_i are participant i's condensed tangent and trial right-hand side on its
 // interface DOFs x_i, G_i maps x_i to the displacement increments of its interface points, and
@@ -6,9 +6,8 @@
 // displacements d = G x. Symmetric when every block and the contact are (no slip with friction),
 // then factorised by Cholesky, otherwise by LU. Up to kDenseLimit unknowns (scenes A and B: 153
 // and 211) A is assembled dense and factorised by LAPACK (DenseSolver): the S_i are dense, so
-// over half of A is non-zero, and UMFPACK spent most of its time on sparse bookkeeping (scene A:
-// 0.8 ms per solve against 0.2 ms, docs/validation-coupled.md, "Speed"). Above it, CHOLMOD or
-// UMFPACK (SparseSolver).
+// over half of A is non-zero, and a sparse LU spends most of its time on bookkeeping at that
+// size (docs/performance.md, "Design choices"). Above it, CHOLMOD or UMFPACK (SparseSolver).
 #pragma once
 
 #include <string>

@@ -20,8 +20,8 @@ constexpr double kImmediateFraction = 1e-5;
 // A free point that would touch within this fraction of the trial is brought into contact at
 // once and the increment re-solved (a positive gap of at most this fraction of its approach, which
 // the gap term of eq. (13) then closes). Without it a point whose approach is not linear in r can
-// land short again and again with r4 shrinking geometrically to a zero step (scene B's sheet top
-// against the die ring's fillet: r4 = 1.6e-3, 2e-4, 2.5e-5, 3e-6, 4e-7, then the stop).
+// land short again and again with r4 shrinking geometrically to a zero step (as scene B's sheet
+// top against the die ring's fillet does).
 constexpr double kImmediateTouchFraction = 1e-3;
 }  // namespace
 
@@ -253,7 +253,7 @@ int NodeToSegmentContact::evaluate(const Eigen::VectorXd& d) {
       // Whatever its flips: a grazing point that separates when in contact and would touch at
       // once when free is switched in again, and from the third flip on it is held in contact
       // for the increment (the chatter hold of the active branch, counted). Left free, its r4
-      // shrinks geometrically to a zero step (seen in scene B with the die at 0.75x, h = 0.1).
+      // shrinks geometrically to a zero step.
       if (c.candidate && c.gap > 0 && c.gap + c.dgap_n < 0 &&
           c.gap < kImmediateTouchFraction * -c.dgap_n) {
         switchState(c, touchState(c));

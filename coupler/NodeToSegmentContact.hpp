@@ -16,21 +16,20 @@
 // (it separates when the force reaches zero, r4), so force and gap stay consistent; and
 // m = n (stick) or n - s mu t (slip). g0 is a correction, not a rate: like the participants'
 // out-of-balance forces it enters divided by the last r_min clamped to [0.02, 1] (gapScale()),
-// so a step of about the last one's size closes all of it (coarse scene B: penetration 25 x
-// smaller, drift spike 60 -> 24 %).
+// so a step of about the last one's size closes all of it.
 // Each pair's length scale, for the tolerance of a touch, is the thickness its surfaces declare
 // (the smaller positive Surface::thickness: a sheet's t0), 1 mm between bulk bodies.
 // Penalties are relative to the slaves' condensed stiffness, one value per contact pair:
 //   beta_n = normal_penalty_factor * k,  beta_t = tangential_penalty_factor * k,
 //   k = median over the pair's slave points of min(k_r, k_z), (k_r, k_z) = the point's two
 //   diagonal entries of G S G^T; the smaller is the material's (at a wall or an axis the other
-//   holds the essential condition's penalty, which gave a wall corner point a 10^4 x stiffer
-//   contact spring and a correction force of ~1 MN in scene A).
+//   holds the essential condition's penalty, some 10^4 times stiffer, which would make a wall
+//   corner point's contact spring that much stiffer).
 // Normals are smoothed: nodal normals (the mean of the two adjacent segments') interpolated
 // along the segment, so a sliding contact point's force turns continuously over a node.
 // A slave up to kEndExtension of the end segment's length beyond the master's end projects
 // onto that end (the die corner under the clamped sheet edge); beyond that it has no partner.
-// State changes (R-minimum r4, r5; ARCHITECTURE.md): a free point that would penetrate limits
+// State changes (R-minimum r4, r5; docs/architecture.md): a free point that would penetrate limits
 // the step where it just touches; an active point whose force would turn tensile limits it where
 // the force is zero; a sticking point whose tangential force would leave the friction cone limits
 // it where it reaches the cone. A change due at the very start of the increment (r = 0) is made

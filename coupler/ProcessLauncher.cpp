@@ -19,8 +19,7 @@ namespace {
 // The coupler's environment, with OMP_THREAD_LIMIT=1 unless the user set it: CHOLMOD's
 // supernodal factorisation opens OpenMP teams of a fixed size (4 threads here) whose spinning
 // costs more than it gains at the die's size and takes the CPU from the other two processes
-// (300 condensations of scene A's die: 5.4-6.9 s without the limit, 3.7-4.5 s with it;
-// docs/validation-coupled.md, "Speed").
+// (docs/performance.md, "Design choices").
 std::vector<std::string> participantEnvironment() {
   std::vector<std::string> env;
   bool limit = false;

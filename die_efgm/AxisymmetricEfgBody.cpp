@@ -401,8 +401,7 @@ void AxisymmetricEfgBody::addStabilization(const Cell& cell, int q, Eigen::Matri
 }
 
 // The cells in two fixed halves on two threads, each into its own value array, summed in a fixed
-// order: the same K on any machine. Scene A's die: 3.0-3.2 ms on one thread, 2.3-2.6 ms on two
-// (best of 30; docs/validation-coupled.md, "Speed").
+// order: the same K on any machine (docs/performance.md, "Design choices").
 // The penalty part, constant (reference shape values), is added from penalty_values_.
 const Eigen::SparseMatrix<double>& AxisymmetricEfgBody::assembleTangent(long increment) {
   if (!pattern_built_) buildPattern();

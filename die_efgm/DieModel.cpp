@@ -181,9 +181,8 @@ CondensedSystem DieModel::condensedSystem(double assembly_seconds) {
 // K itself, whose top face is free, turns indefinite under the die's pressure (the rotational
 // modes' geometric stiffness -p); K' stays positive definite while S + D does and the interior
 // (Gm du = 0) is stable, so it is factorised by supernodal Cholesky, backward stable, instead of
-// LDL^T without pivoting: no increment of scene A (1115) or B (3556) needs LDL^T, and scene A's
-// condensation (supernodal, OpenBLAS) takes 7.6 ms per increment against 23 ms before
-// (docs/validation-coupled.md, "Speed").
+// LDL^T without pivoting: no increment of scenes A and B needs LDL^T (history.csv,
+// die_indefinite_tangent).
 CondensedSystem DieModel::condenseTangent(const std::string& context) {
   const auto assembly_start = std::chrono::steady_clock::now();
   K_ = body_->assembleTangent(increment_);
@@ -285,7 +284,7 @@ Eigen::VectorXd DieModel::interfaceShift() const {
 // pivoting, its solves checked in condense() with LU as the fallback), and the coupled system
 // S + Kc is positive definite whenever the monolithic one is. Once indefinite, the tangent
 // usually stays so (the pressure only grows): LDL^T first then, Cholesky retried every 50
-// increments. (Scene B: 150-300 ms per increment with UMFPACK, 35-85 ms with LDL^T.)
+// increments; LDL^T is several times faster than UMFPACK's LU on the die's tangent.
 void DieModel::factorize(const Eigen::SparseMatrix<double>& K, const std::string& context) {
   if (indefinite_tangent_ && increment_ % 50 != 0) {
     solver_.factorize(K, Symmetry::SymmetricIndefinite, context + " (indefinite, LDL^T)");

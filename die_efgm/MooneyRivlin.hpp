@@ -1,11 +1,11 @@
-// Two-term compressible Mooney-Rivlin solid (SCENES.md, scene B):
+// Two-term compressible Mooney-Rivlin solid (scene B, docs/architecture.md):
 //   W = C10 (I1bar - 3) + C01 (I2bar - 3) + U(J),   bbar = J^{-2/3} F F^T,
 // Kirchhoff stress  tau = dev( 2 [(C10 + C01 I1bar) bbar - C01 bbar^2] ) + J U'(J) I, with
 //   Quadratic:   U = kappa/2 (J - 1)^2,            J U' = kappa J (J - 1),
 //   SimoTaylor:  U = kappa/4 (J^2 - 1 - 2 ln J),   J U' = kappa/2 (J^2 - 1)
 // (Simo & Taylor 1991; both kappa at small strain). The quadratic form's Kirchhoff pressure
 // -kappa J (J - 1) peaks at J = 1/2 and its volumetric tangent kappa (2J - 1) vanishes there: a
-// die point crushed towards J = 1/2 (scene A's corner under the clamp: J = 0.56 at the stop)
+// die point crushed towards J = 1/2 (as scene A's corner under the clamp is, towards J = 0.6)
 // loses its volumetric stiffness. The Simo-Taylor form is convex in J, its tangent kappa J^2
 // stays positive, and U -> infinity as J -> 0.
 // Cauchy stress sigma = tau / J. The stress follows from the accumulated deformation gradient F

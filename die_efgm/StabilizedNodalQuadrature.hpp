@@ -15,7 +15,7 @@
 // Each node is its own volume: its Jacobian is (exactly for an affine field, approximately
 // otherwise) the ratio of its smoothing cell's deformed to reference volume, so no pattern of
 // point volumes inside a cell can hide from the energy (the
-// intra-cell mode of the background-cell F-bar, docs/validation-coupled.md), and one volume
+// intra-cell mode of the background-cell F-bar, docs/validation-die.md), and one volume
 // constraint per node against two displacement parameters does not lock.
 #pragma once
 

@@ -1,5 +1,5 @@
 // Static condensation of a linear system K y = f onto a set of interface unknowns B
-// (ARCHITECTURE.md, "The interface currency"), the interior set I being the rest:
+// (docs/architecture.md, "The interface currency"), the interior set I being the rest:
 //   S = K_BB - K_BI K_II^-1 K_IB,   g = f_B - K_BI K_II^-1 f_I,
 // and after the coupler's answer y_B = x:  y_I = K_II^-1 (f_I - K_IB x).
 // K_II is factorised once per increment (SparseSolver, UMFPACK LU: the sheet's K is not

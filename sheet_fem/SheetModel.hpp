@@ -9,9 +9,9 @@
 //   [ K_int - p K_p   -f_hat ] [dq]   [ R / r_est + dp f_hat (pressure control) - K_qp dq_p ]
 //   [ s e_h^T           0    ] [dp] = [ s dh ]                                    (pole rise)
 // with R = p f_hat + F_c - f_int the out-of-balance force of the committed state (residual-force
-// correction), F_c the interface (contact) forces accumulated from the coupler's answers
-// (f_c = S x - g per increment) or set by setContactForces, r_est the last committed r_min
-// clamped to [0.02, 1] (the coupler scales the whole trial by r_min, so R / r_est removes about
+// correction), F_c the interface forces accumulated from the coupler's answers (f_c = S x - g
+// per increment; the coupler corrects their lag behind the contact), r_est the last committed
+// r_min clamped to [0.02, 1] (the coupler scales the whole trial by r_min, so R / r_est removes about
 // all of R when r_min repeats), e_h the pole's u_z and s a stiffness scale.
 // Interface DOFs: u_r, u_z, rotation of every node when a face can touch (bottom_face_contact /
 // top_face_contact), except fixed/prescribed DOFs and, under pole-rise control, the pole's u_z

@@ -37,7 +37,7 @@ def tag_height(path, prefix):
     return float(m.group(1)) if m else None
 
 
-# Fixed margins for the two-panel figures: tight_layout() took 0.43 s of the report's 1.1 s.
+# Fixed margins for the two-panel figures: tight_layout() costs much of the report's time.
 PAIR_MARGINS = dict(left=0.07, right=0.98, bottom=0.13, top=0.97, wspace=0.25)
 
 

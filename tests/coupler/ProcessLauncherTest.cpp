@@ -17,7 +17,7 @@ std::vector<std::string> runShell(const std::string& script) {
 }
 
 // Unset, the participants get OMP_THREAD_LIMIT=1 (CHOLMOD's OpenMP teams,
-// docs/validation-coupled.md).
+// docs/performance.md, "Design choices").
 TEST(ProcessLauncher, ParticipantsRunWithOneOpenMpThreadByDefault) {
   const char* saved = std::getenv("OMP_THREAD_LIMIT");
   const std::string before = saved ? saved : "";

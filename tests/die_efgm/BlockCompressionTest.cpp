@@ -154,7 +154,7 @@ TEST(BlockCompression, HypoelasticUniaxialNodalIntegration) {
   checkBlock(false, false, DieIntegration::StabilizedNodal);
 }
 
-// SCENES.md: how far a hypoelastic die's uniaxial-compression curve lies from the Mooney-Rivlin
+// Scene B (docs/architecture.md): how far a hypoelastic die's uniaxial-compression curve lies from the Mooney-Rivlin
 // polyurethane up to 40 % nominal strain. The hypoelastic model gets the same small-strain moduli
 // (E = 9 kappa G / (3 kappa + G) = 29.95 MPa, nu = (3 kappa - 2 G) / (2 (3 kappa + G)) = 0.4975).
 // Nominal stress = piston force / initial area. The EFG die is run for both laws and must match

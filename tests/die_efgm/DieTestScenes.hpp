@@ -17,7 +17,7 @@ inline DieModel dieModel(const DieScene& scene) {
   return DieModel(scene.die, scene);
 }
 
-// Scene A's die (../shared/SCENES.md): r in [0, 50], z in [0, 40], E = 10, nu = 0.49.
+// Scene A's die (docs/architecture.md, "Scenes"): r in [0, 50], z in [0, 40], E = 10, nu = 0.49.
 inline DieScene sceneADie(int nodes_radial = 24, int nodes_axial = 19) {
   DieScene scene;
   scene.name = "al1060_elastic_die";

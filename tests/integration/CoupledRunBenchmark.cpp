@@ -56,8 +56,8 @@ void BM_InProcessZmqInproc(benchmark::State& state) {
 }
 // ZeroMQ over ipc:// between threads: the three-process run's message path (I/O threads, the
 // kernel's socket) without the process boundary. One run per process (Iterations(1) below):
-// the third run in one process once found its participants not connecting to the new ipc://
-// endpoint (not understood yet), and a run always starts in a fresh process in practice.
+// a later run in the same process can find its participants not connecting to the new ipc://
+// endpoint, and a run always starts in a fresh process in practice.
 void BM_InProcessZmqIpc(benchmark::State& state) { inProcess(state, flexdie::InProcessTransport::ZmqIpc); }
 
 void BM_ThreeProcesses(benchmark::State& state) {

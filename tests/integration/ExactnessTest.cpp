@@ -1,4 +1,4 @@
-// Exact identity of the coupling (ARCHITECTURE.md): the static-explicit R-minimum scheme makes
+// Exact identity of the coupling (docs/architecture.md): the static-explicit R-minimum scheme makes
 // each increment one linear solve, so the partitioned run (three processes, one participant in
 // Python), the in-process runs (same classes: local participants without a channel, and over
 // in-memory, ZeroMQ inproc:// and ipc:// channels) and the monolithic reference (one dense global

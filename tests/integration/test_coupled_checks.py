@@ -1,4 +1,4 @@
-"""Physical checks of a coupled forming run (coupled-runs issue), on coarse versions of scenes A
+"""Physical checks of a coupled forming run, on coarse versions of scenes A
 and B (tests/integration/scenes/coarse_scene_a.textproto: 12 x 10 die nodes, 16 sheet
 elements; coarse_scene_b.textproto: 13 x 11 die nodes, 26 sheet elements; both to h = 8)
 through the real three processes (`flexdie-coupler --launch`). Each check reads
@@ -121,7 +121,7 @@ class CoarseSceneB(CoupledChecks, unittest.TestCase):
         every die point starts with zero normal force, so its friction cone has zero radius and
         stick against slip is undetermined: with the stiffer stabilization 6 of the 12 touching
         points flip three times there and are held in contact for that increment (the damping of
-        ARCHITECTURE.md, counted in history.csv). A hold is never more than one per active point."""
+        docs/architecture.md, counted in history.csv). A hold is never more than one per active point."""
         first = self.rows[0]
         self.assertLessEqual(first["contact.chatter"], first["contact.active"])
         self.assertEqual(max(r["contact.chatter"] for r in self.rows[1:]), 0)
@@ -146,11 +146,11 @@ class CoarseSceneAPaperScheme(unittest.TestCase):
     def test_reaches_its_target_height_exactly(self):
         self.assertAlmostEqual(self.rows[-1]["h"], 8.0, delta=1e-9 * 8)
 
-    def test_equilibrium_drift_stays_below_one_percent_from_h_4(self):  # measured 0.61 %
+    def test_equilibrium_drift_stays_below_one_percent_from_h_4(self):  # measured 0.64 %
         self.assertEqual(self.drift_violations(4.0), [])
 
     # The scheme's limit: between h = 2 and 3, while the clamp's plastic hinge forms point by
-    # point (r1 steps), the sheet's out-of-balance force reaches 3.9 % of its external force
+    # point (r1 steps), the sheet's out-of-balance force reaches 3.7 % of its external force
     # (a few kN then): the membrane stretch 1/2 (dw/L)^2 of the clamp element, second order in
     # the step, of which R / r_est leaves half after each r1 step of 0.01
     # (docs/validation-coupled.md, "What the drift is"). The equilibrium iterations remove it.
@@ -162,15 +162,15 @@ class CoarseSceneAPaperScheme(unittest.TestCase):
 class EquilibriumIteration(unittest.TestCase):
     """numerics.equilibrium_iterations: 4 on coarse scene A's first 8 increments
     (scenes/equilibrium_iteration_a.textproto). residual_norm.committed is the out-of-balance
-    force the static-explicit trial step leaves (0.71 in increment 1: the clamp element's
+    force the static-explicit trial step leaves (0.57 in increment 1: the clamp element's
     membrane stretch, second order in the step); residual_norm is what is left after the
     iteration (Newton for the sheet, modified Newton for the die, whose hyperelastic tangent
     hardly changes within a step; it stops below 1e-5). Increments 1-3 are elastic: measured
-    1.5e-8 to 5e-8, bound 1e-6 (20 x above, 10^5 x below the trial's). In increments 4-7 the
+    1.4e-8 to 4.5e-8, bound 1e-6 (20 x above, 10^5 x below the trial's). In increments 4-7 the
     clamp element yields inside the step (r1): the sheet redoes its stress update from the
     increment's start with the whole step, as an implicit return mapping would, and the
-    iteration leaves 4e-8 to 7.4e-6; bound 1e-4. (Applying each correction as an increment of
-    its own unloaded the plastic points it strained backwards and left 2.6e-5 to 0.22.)
+    iteration leaves 3.6e-8 to 7.6e-6; bound 1e-4. (Applied as increments of their own, the
+    corrections would unload the plastic points they strain backwards.)
     Increment 8 is the end: no iteration on a landing increment, whose h must stay where r_out
     put it. A run with no iteration is the paper's scheme, checked by the classes above."""
 

@@ -1,14 +1,13 @@
 """Scene A as `./flexdie run` runs it (cases/al1060_elastic_die.textproto, three processes, full
-resolution) to its target h = 30: the end-to-end run of the coupled-forming issue, about 1 min.
-Until the die's corner fixes (Simo-Taylor volumetric energy, the wall surface, stabilization 1.5;
-docs/validation-coupled.md, "The die's corner") it stopped at h = 27.37, so this test is what
-keeps the target reached. Asserted:
+resolution) to its target h = 30, the end-to-end run. The target depends on the scene file's die
+settings (Simo-Taylor volumetric energy, the wall surface, stabilization 1.5;
+docs/validation-coupled.md, "The die's corner"), so this test is what keeps it reached. Asserted:
 - exit 0, the last row at h = 30 and the reported heights landed to 1e-9 relative (r_out);
 - profile_h19.5.csv and profile_h30.csv with the pole's mid-surface at z = 40.5 + h (1e-6 mm);
 - the issue's physical bounds over every increment from h = 1: piston force = contact force on
-  the sheet within 2 % (measured 0.22 %), penetration below 1 % of t0 (0.19 %);
+  the sheet within 2 % (measured 0.21 %), penetration below 1 % of t0 (0.19 %);
 - the pole thickness at h = 30 inside [0.52, 0.54]: the other clouds that reach h = 30 give
-  0.5286 (H4, perturbed cloud) and 0.536 (H1, 10x the bulk modulus); this run 0.5287;
+  0.5328 (H4, perturbed cloud) and 0.5361 (H1, 10x the bulk modulus); this run 0.5287;
 - report.md, the plots and the ParaView collection written.
 """
 import csv

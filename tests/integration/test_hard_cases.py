@@ -1,4 +1,4 @@
-"""Hard variants H1-H6 of ../shared/SCENES.md (cases/hard/), coarse, through the real three
+"""Hard variants H1-H6 of docs/architecture.md (cases/hard/), coarse, through the real three
 processes (speed-against-error issue). Each case file is read with the scene schema and
 coarsened here (die 12 x 10 nodes and 16 sheet elements for scene A variants, 13 x 11 and 26
 for scene B's, to h = 8; H6 keeps its own resolutions: the quarter one runs to its h = 30 as

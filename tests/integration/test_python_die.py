@@ -9,8 +9,7 @@ coupler corrects (coupler/InterfaceForceCorrection.hpp). The piston reaction mus
 total contact force on the die (top and wall faces; the frictionless container wall takes no
 axial force) within 0.1 % at every reported height: what is left is the lag of a single
 increment (measured 0.037 % at h = 5 and 0.046 % at h = 8). Without the coupler's correction
-(protocol version 3, where each participant had to form it) the same die drifted to 1.3 % and
-3.4 %.
+the same die drifts to 1.3 % and 3.4 %.
 """
 import os
 import subprocess

@@ -83,7 +83,7 @@ TEST(SceneLoader, EverySceneFileOfTheTreeParses) {
   EXPECT_GE(bodies, 35);
 }
 
-// Reference: the numbers of ../shared/SCENES.md, scene A and B.
+// Reference: the numbers of docs/architecture.md, "Scenes", scene A and B.
 TEST(SceneLoader, SceneAHoldsTheNumbersOfScenesMd) {
   const SceneParameters a = loadScene(kSceneA);
   ASSERT_EQ(a.participants.size(), 2u);

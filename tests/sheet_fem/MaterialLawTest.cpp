@@ -19,7 +19,7 @@ ElastoplasticMaterial al1060() {
   return m;
 }
 
-// Reference: eq. (9) evaluated by hand; sigma_s = 163 * 0.0055^0.27 = 40.0 (SCENES.md, Table 1).
+// Reference: eq. (9) evaluated by hand; sigma_s = 163 * 0.0055^0.27 = 40.0 (docs/architecture.md, scene A).
 // Tolerances: 1e-12 relative (closed form), 0.05 MPa on the rounded table value.
 TEST(SwiftHardening, ClosedFormSlopeAndInverse) {
   const SwiftHardening s(al1060().swift);

@@ -27,7 +27,7 @@ inline SheetModel sheetModel(const SheetScene& scene) {
   return SheetModel(scene.sheet, scene);
 }
 
-// Scene A's sheet (SCENES.md): Al1060, a = 50, t0 = 1, 33 elements, clamped, symmetry axis.
+// Scene A's sheet (docs/architecture.md): Al1060, a = 50, t0 = 1, 33 elements, clamped, symmetry axis.
 inline SheetScene al1060Scene(FollowerPressureControl control, int elements = 33) {
   SheetScene scene;
   scene.name = "al1060_hydraulic_bulge";
