@@ -130,8 +130,9 @@ void Coupler::step(RMinimumControl& control, bool& ends) {
   if (goes_on) next = trialLoad(increment_ + 1);
   if (contact_) contact_->commit(decision.r_min);
   addGivenForces(system, solution, mismatch.own_g, decision.r_min);
-  takeContactForces(system);
-  postCommit(system, decision, iterate, next);
+  const std::vector<Eigen::VectorXd> contact_forces = contactForcesOf(system);
+  takeContactForces(contact_forces);
+  postCommit(contact_forces, decision, iterate, next);
   EquilibriumIteration iteration;
   std::vector<CommittedAnswer> committed;  // each participant's, in peers_ order
   if (iterate) iteration = iterateEquilibrium(system, decision.output_tags, next, committed);
@@ -207,7 +208,8 @@ StepDecision Coupler::decide(RMinimumControl& control, std::vector<LimitCandidat
   return decision;
 }
 
-void Coupler::postCommit(const InterfaceSystem& system, const StepDecision& decision, bool iterate,
+void Coupler::postCommit(const std::vector<Eigen::VectorXd>& contact_forces,
+                         const StepDecision& decision, bool iterate,
                          const std::optional<IncrementLoad>& next) {
   CommitOrder order;
   order.r_min = decision.r_min;
@@ -218,7 +220,7 @@ void Coupler::postCommit(const InterfaceSystem& system, const StepDecision& deci
     order.next = next;
   }
   for (std::size_t i = 0; i < peers_.size(); ++i) {
-    order.contact_forces = contactForcesOf(system, i);
+    order.contact_forces = contact_forces[i];
     peers_[i].link->postCommit(increment_, order);
   }
 }
@@ -293,10 +295,13 @@ std::vector<std::string> Coupler::peerRoles() const {
   return roles;
 }
 
-Eigen::VectorXd Coupler::contactForcesOf(const InterfaceSystem& system, std::size_t i) const {
-  if (!contact_) return {};
+std::vector<Eigen::VectorXd> Coupler::contactForcesOf(const InterfaceSystem& system) const {
+  std::vector<Eigen::VectorXd> forces(peers_.size());
+  if (!contact_) return forces;
   const Eigen::VectorXd f = contact_->pointForces(system.pointCount());
-  return f.segment(2 * system.pointOffset(i), 2 * system.blocks()[i].geometry.points.cols());
+  for (std::size_t i = 0; i < forces.size(); ++i)
+    forces[i] = f.segment(2 * system.pointOffset(i), 2 * system.blocks()[i].geometry.points.cols());
+  return forces;
 }
 
 Coupler::InterfaceMismatch Coupler::addInterfaceMismatch(std::vector<CondensedSystem>& blocks,
@@ -305,11 +310,10 @@ Coupler::InterfaceMismatch Coupler::addInterfaceMismatch(std::vector<CondensedSy
   if (!interface_forces_) return mismatch;
   for (std::size_t i = 0; i < blocks.size(); ++i) {
     mismatch.own_g.push_back(blocks[i].g);
-    const Eigen::SparseMatrix<double>& G = blocks[i].geometry.G;
-    mismatch.added.push_back(interface_forces_->mismatch(i, G) / r_est);
+    const InterfaceForceCorrection::Mismatch m = interface_forces_->mismatch(i, blocks[i].geometry.G);
+    mismatch.added.push_back(m.delta / r_est);
     blocks[i].g += mismatch.added.back();
-    if (record)
-      interface_mismatch_[peers_[i].link->role()] = interface_forces_->relativeMismatch(i, G);
+    if (record) interface_mismatch_[peers_[i].link->role()] = m.relative;
   }
   return mismatch;
 }
@@ -323,10 +327,10 @@ void Coupler::addGivenForces(const InterfaceSystem& system, const InterfaceSolut
   }
 }
 
-void Coupler::takeContactForces(const InterfaceSystem& system) {
+void Coupler::takeContactForces(const std::vector<Eigen::VectorXd>& contact_forces) {
   if (!interface_forces_) return;
-  for (std::size_t i = 0; i < peers_.size(); ++i)
-    interface_forces_->setContactForces(i, contactForcesOf(system, i));
+  for (std::size_t i = 0; i < contact_forces.size(); ++i)
+    interface_forces_->setContactForces(i, contact_forces[i]);
 }
 
 namespace {
@@ -363,7 +367,8 @@ double Coupler::collectCorrections(std::vector<CondensedSystem>& blocks, std::st
 // and their whole gap, committed in full into the contact.
 InterfaceSolution Coupler::solveCorrection(const InterfaceSystem& correction,
                                            const std::vector<Eigen::VectorXd>& own_g,
-                                           ContactContribution& used) {
+                                           ContactContribution& used,
+                                           std::vector<Eigen::VectorXd>& contact_forces) {
   used = linearTies(correction, scene_.ties);
   if (contact_) {
     contact_->prepareCorrection(correction);
@@ -376,14 +381,16 @@ InterfaceSolution Coupler::solveCorrection(const InterfaceSystem& correction,
       correction.solve(used, "equilibrium iteration, increment " + std::to_string(increment_));
   if (contact_) contact_->commitCorrection(solution.point_displacements);
   addGivenForces(correction, solution, own_g, 1.0);
-  takeContactForces(correction);
+  contact_forces = contactForcesOf(correction);
+  takeContactForces(contact_forces);
   return solution;
 }
 
-void Coupler::postCorrections(const InterfaceSystem& correction, const InterfaceSolution& solution,
-                              bool last, const std::optional<IncrementLoad>& next) {
+void Coupler::postCorrections(const std::vector<Eigen::VectorXd>& contact_forces,
+                              const InterfaceSolution& solution, bool last,
+                              const std::optional<IncrementLoad>& next) {
   for (std::size_t i = 0; i < peers_.size(); ++i) {
-    CorrectionIncrement order{solution.dx[i], contactForcesOf(correction, i), last, std::nullopt};
+    CorrectionIncrement order{solution.dx[i], contact_forces[i], last, std::nullopt};
     if (last) order.next = next;
     peers_[i].link->postCorrection(increment_, order);
   }
@@ -393,8 +400,9 @@ void Coupler::postSettle(const InterfaceSystem& system, bool revert,
                          const std::vector<std::string>& output_tags,
                          const std::optional<IncrementLoad>& next) {
   SettleOrder order{revert, {}, output_tags, next};
+  const std::vector<Eigen::VectorXd> contact_forces = contactForcesOf(system);
   for (std::size_t i = 0; i < peers_.size(); ++i) {
-    order.contact_forces = contactForcesOf(system, i);
+    order.contact_forces = contact_forces[i];
     peers_[i].link->postSettle(increment_, order);
   }
 }
@@ -434,11 +442,13 @@ Coupler::EquilibriumIteration Coupler::iterateEquilibrium(const InterfaceSystem&
     const InterfaceMismatch mismatch = addInterfaceMismatch(blocks, 1.0, false);
     const InterfaceSystem correction(roles, blocks);
     ContactContribution contribution;
-    const InterfaceSolution solution = solveCorrection(correction, mismatch.own_g, contribution);
+    std::vector<Eigen::VectorXd> contact_forces;
+    const InterfaceSolution solution =
+        solveCorrection(correction, mismatch.own_g, contribution, contact_forces);
     const InterfaceSolve observed{true, increment_, correction, contribution, solution,
                                   mismatch.added};
     if (observer_) observer_->solved(observed);
-    postCorrections(correction, solution, last, next);
+    postCorrections(contact_forces, solution, last, next);
     residual = collectCorrections(blocks, out.diverged, last && next ? &committed : nullptr);
     if (observer_) observer_->answered(observed);
     ++out.accepted;

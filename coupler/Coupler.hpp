@@ -100,8 +100,9 @@ class Coupler {
   // numerics.min_step_fraction. `ends`: the run ends with this increment (tag "final").
   StepDecision decide(RMinimumControl& control, std::vector<LimitCandidate> limits,
                       const std::map<std::string, double>& increments, bool& ends);
-  void postCommit(const InterfaceSystem& system, const StepDecision& decision, bool iterate,
-                  const std::optional<IncrementLoad>& next);
+  // `contact_forces`: each participant's contact totals at the committed state (contactForcesOf).
+  void postCommit(const std::vector<Eigen::VectorXd>& contact_forces, const StepDecision& decision,
+                  bool iterate, const std::optional<IncrementLoad>& next);
   // The participants' committed summaries into merged_ (and their times into the phases).
   void mergeSummaries(const std::vector<CommittedAnswer>& committed);
   // The coupler's own columns of the increment's history row, and the row.
@@ -123,14 +124,17 @@ class Coupler {
   // with next); they are appended there.
   double collectCorrections(std::vector<CondensedSystem>& blocks, std::string& diverged,
                             std::vector<CommittedAnswer>* committed);
-  // The correction's interface solve, committed into the contact and the given forces.
+  // The correction's interface solve, committed into the contact and the given forces; the
+  // contact's totals after it (contactForcesOf) into `contact_forces`.
   InterfaceSolution solveCorrection(const InterfaceSystem& correction,
                                     const std::vector<Eigen::VectorXd>& own_g,
-                                    ContactContribution& used);
+                                    ContactContribution& used,
+                                    std::vector<Eigen::VectorXd>& contact_forces);
   // `last`: no correction follows; the participants answer with their residual norm only (and,
   // when `next` is given, with the Committed and the next increment's Condensed).
-  void postCorrections(const InterfaceSystem& correction, const InterfaceSolution& solution,
-                       bool last, const std::optional<IncrementLoad>& next);
+  void postCorrections(const std::vector<Eigen::VectorXd>& contact_forces,
+                       const InterfaceSolution& solution, bool last,
+                       const std::optional<IncrementLoad>& next);
   void postSettle(const InterfaceSystem& system, bool revert,
                   const std::vector<std::string>& output_tags,
                   const std::optional<IncrementLoad>& next);
@@ -143,12 +147,13 @@ class Coupler {
   void addGivenForces(const InterfaceSystem& system, const InterfaceSolution& solution,
                       const std::vector<Eigen::VectorXd>& own_g, double r);
   // The contact's total forces of every participant into the InterfaceForceCorrection.
-  void takeContactForces(const InterfaceSystem& system);
+  void takeContactForces(const std::vector<Eigen::VectorXd>& contact_forces);
   // The trial load of `increment`, with the residual step fraction of the last committed r_min.
   IncrementLoad trialLoad(long increment) const;
   std::vector<std::string> peerRoles() const;  // in peers_ order
-  // The contact's total forces on a participant's points (empty without contact).
-  Eigen::VectorXd contactForcesOf(const InterfaceSystem& system, std::size_t participant) const;
+  // The contact's total forces on each participant's points, in peers_ order (each empty without
+  // contact).
+  std::vector<Eigen::VectorXd> contactForcesOf(const InterfaceSystem& system) const;
   void progress(const StepDecision& decision, bool final);
   static constexpr double kCrushedJacobian = 0.25;  // die det F below this: crushed locally
   std::string likelyCause() const;     // a cause for an r_min breakdown, if the state shows one

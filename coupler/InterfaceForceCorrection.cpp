@@ -13,34 +13,29 @@ void InterfaceForceCorrection::setContactForces(std::size_t i, const Eigen::Vect
   state_.contact_forces[i] = f;
 }
 
-Eigen::VectorXd InterfaceForceCorrection::mismatch(std::size_t i,
-                                                   const Eigen::SparseMatrix<double>& G) const {
-  Eigen::VectorXd delta = Eigen::VectorXd::Zero(G.cols());
+InterfaceForceCorrection::Mismatch InterfaceForceCorrection::mismatch(
+    std::size_t i, const Eigen::SparseMatrix<double>& G) const {
+  Mismatch m;
+  m.delta = Eigen::VectorXd::Zero(G.cols());
   const Eigen::VectorXd& f = state_.contact_forces[i];
   if (f.size()) {
     FLEXDIE_ASSERT(f.size() == G.rows(), "contact forces and G of different point counts");
-    delta = G.transpose() * f;
+    m.delta = G.transpose() * f;
   }
+  const double scale = m.delta.norm();
   const Eigen::VectorXd& given = state_.given[i];
   if (given.size()) {
     FLEXDIE_ASSERT(given.size() == G.cols(), "interface forces and G of different DOF counts");
-    delta -= given;
+    m.delta -= given;
   }
-  return delta;
+  m.relative = scale > 0 ? m.delta.norm() / scale : 0.0;
+  return m;
 }
 
 void InterfaceForceCorrection::addGiven(std::size_t i, const Eigen::VectorXd& force) {
   Eigen::VectorXd& given = state_.given[i];
   if (given.size() == 0) given = Eigen::VectorXd::Zero(force.size());
   given += force;
-}
-
-double InterfaceForceCorrection::relativeMismatch(std::size_t i,
-                                                  const Eigen::SparseMatrix<double>& G) const {
-  const Eigen::VectorXd& f = state_.contact_forces[i];
-  if (!f.size()) return 0;
-  const double scale = (G.transpose() * f).norm();
-  return scale > 0 ? mismatch(i, G).norm() / scale : 0.0;
 }
 
 }  // namespace flexdie

@@ -31,14 +31,15 @@ class InterfaceForceCorrection {
 
   // The contact's total forces on participant i's points at the committed state (2 m_i).
   void setContactForces(std::size_t i, const Eigen::VectorXd& point_forces);
-  // delta_i = G_i^T f_c,i - F_i with G_i of the state the participant condensed from.
-  Eigen::VectorXd mismatch(std::size_t i, const Eigen::SparseMatrix<double>& G) const;
+  struct Mismatch {
+    Eigen::VectorXd delta;  // G_i^T f_c,i - F_i [N]
+    double relative = 0;    // |delta_i| / |G_i^T f_c,i| (0 without contact force), for the history
+  };
+  // delta_i with G_i of the state the participant condensed from.
+  Mismatch mismatch(std::size_t i, const Eigen::SparseMatrix<double>& G) const;
   // F_i += force: the interface force increment S_i x_i - g_i of a step (without delta_i's
   // share, which the step adds on top: pass the participant's own g_i).
   void addGiven(std::size_t i, const Eigen::VectorXd& force);
-  // |delta_i| / |G_i^T f_c,i| (0 without contact force): how far participant i's interface
-  // forces lag the contact's, for the history.
-  double relativeMismatch(std::size_t i, const Eigen::SparseMatrix<double>& G) const;
 
   const State& state() const { return state_; }
   void restore(State state) { state_ = std::move(state); }
