@@ -4,6 +4,7 @@
 // stated as [min, max]; the reader rejects anything outside with file:line:column.
 #pragma once
 
+#include <variant>
 #include <vector>
 
 namespace flexdie {
@@ -15,10 +16,20 @@ struct SwiftHardeningParameters {
   double eps0 = 0;  // pre-strain, (0, 1)
 };
 
+// Voce isotropic hardening, sigma_y = sigma0 + Q (1 - exp(-b epsp)).
+struct VoceHardeningParameters {
+  double sigma0 = 0;  // initial yield stress [MPa], (0, inf)
+  double Q = 0;       // saturation stress increase [MPa], [0, inf)
+  double b = 0;       // saturation rate, (0, inf)
+};
+
+// The hardening law of the scene: exactly one (sheet_fem/HardeningLaw.hpp, makeHardeningLaw).
+using HardeningParameters = std::variant<SwiftHardeningParameters, VoceHardeningParameters>;
+
 struct ElastoplasticMaterial {
   double E = 0;     // Young's modulus [MPa], (0, inf)
   double nu = 0.3;  // Poisson's ratio, (-1, 0.5)
-  SwiftHardeningParameters swift;
+  HardeningParameters hardening;
 };
 
 enum class FollowerPressureControl {

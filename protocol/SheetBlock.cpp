@@ -8,14 +8,27 @@ namespace {
 
 using namespace scene_reader;
 
+// The material's hardening oneof (proto/sheet.proto): one block per law.
+HardeningParameters readHardening(const SceneReader& in, const Node& node) {
+  if (in.has(node, "voce")) {
+    const Node voce = in.child(node, "voce");
+    return VoceHardeningParameters{in.number(voce, "sigma0", kPositive),
+                                   in.number(voce, "q", {0, kInf, false, true}),
+                                   in.number(voce, "b", kPositive)};
+  }
+  if (!in.has(node, "swift"))
+    in.fail(node.location, node.path + ": missing hardening block, swift { ... } or voce { ... }");
+  const Node swift = in.child(node, "swift");
+  return SwiftHardeningParameters{in.number(swift, "k", kPositive),
+                                  in.number(swift, "n", {0, 1, false, true}),
+                                  in.number(swift, "eps0", {0, 1, true, true})};
+}
+
 ElastoplasticMaterial readElastoplastic(const SceneReader& in, const Node& node) {
   ElastoplasticMaterial m;
   m.E = in.number(node, "young_modulus", kPositive);
   m.nu = in.number(node, "poisson_ratio", {-1, 0.5, true, true});
-  const Node swift = in.required(node, "swift");
-  m.swift.K = in.number(swift, "k", kPositive);
-  m.swift.n = in.number(swift, "n", {0, 1, false, true});
-  m.swift.eps0 = in.number(swift, "eps0", {0, 1, true, true});
+  m.hardening = readHardening(in, node);
   return m;
 }
 

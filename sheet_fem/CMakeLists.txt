@@ -1,13 +1,15 @@
-# flexdie_sheet_fem: the sheet solver library (2-node axisymmetric Mindlin shells, Swift
-# plasticity). Depends on flexdie_base only; main.cpp (flexdie-sheet) adds the protocol.
+# flexdie_sheet_fem: the sheet solver library (2-node axisymmetric Mindlin shells, J2
+# plasticity with the scene's hardening law). Depends on flexdie_base only; main.cpp (flexdie-sheet) adds the protocol.
 add_library(flexdie_sheet_fem
   FollowerPressureLoad.cpp
+  HardeningLaw.cpp
   J2PlaneStressPlasticity.cpp
   MindlinShellElement.cpp
   SchurCondensation.cpp
   SheetBody.cpp
   SheetModel.cpp
   SwiftHardening.cpp
+  VoceHardening.cpp
 )
 target_link_libraries(flexdie_sheet_fem PUBLIC flexdie_base)
 

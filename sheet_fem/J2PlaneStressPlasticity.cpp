@@ -19,7 +19,7 @@ const Eigen::Matrix3d& misesMatrix() {
 
 J2PlaneStressPlasticity::J2PlaneStressPlasticity(const ElastoplasticMaterial& material,
                                                  double shear_factor)
-    : hardening_(material.swift), E_(material.E), nu_(material.nu) {
+    : hardening_(makeHardeningLaw(material.hardening)), E_(material.E), nu_(material.nu) {
   if (!(E_ > 0) || !(nu_ > -1 && nu_ < 0.5)) {
     throw UserError("sheet material needs E > 0 and -1 < nu < 0.5 (got E = " + std::to_string(E_) +
                     ", nu = " + std::to_string(nu_) + ")");
@@ -39,19 +39,19 @@ Eigen::Vector3d J2PlaneStressPlasticity::flowDirection(const Eigen::Vector3d& s)
 }
 
 double J2PlaneStressPlasticity::yieldFunction(const MaterialPointState& state) const {
-  return equivalentStress(state.stress) - hardening_.yieldStress(state.epsp);
+  return equivalentStress(state.stress) - hardening_->yieldStress(state.epsp);
 }
 
 bool J2PlaneStressPlasticity::onYieldSurface(const MaterialPointState& state,
                                              double tolerance) const {
-  return yieldFunction(state) >= -tolerance * hardening_.yieldStress(state.epsp);
+  return yieldFunction(state) >= -tolerance * hardening_->yieldStress(state.epsp);
 }
 
 Eigen::Matrix3d J2PlaneStressPlasticity::tangent(const MaterialPointState& state) const {
   if (!state.plastic) return C_;
   const Eigen::Vector3d a = flowDirection(state.stress);
   const Eigen::Vector3d Ca = C_ * a;
-  return C_ - Ca * Ca.transpose() / (a.dot(Ca) + hardening_.slope(state.epsp));
+  return C_ - Ca * Ca.transpose() / (a.dot(Ca) + hardening_->slope(state.epsp));
 }
 
 bool J2PlaneStressPlasticity::isLoading(const MaterialPointState& state,
@@ -62,7 +62,7 @@ bool J2PlaneStressPlasticity::isLoading(const MaterialPointState& state,
 double J2PlaneStressPlasticity::yieldFraction(const MaterialPointState& state,
                                               const Eigen::Vector3d& ds) const {
   const Eigen::Matrix3d& P = misesMatrix();
-  const double sy = hardening_.yieldStress(state.epsp);
+  const double sy = hardening_->yieldStress(state.epsp);
   const double a = ds.dot(P * ds);
   const double b = 2 * state.stress.dot(P * ds);
   const double c = state.stress.dot(P * state.stress) - sy * sy;
@@ -83,7 +83,7 @@ MaterialPointState J2PlaneStressPlasticity::plasticRateStep(const MaterialPointS
   // eq. (10), forward Euler from the start state.
   const Eigen::Vector3d a = flowDirection(start.stress);
   const Eigen::Vector3d Ca = C_ * a;
-  const double denominator = a.dot(Ca) + hardening_.slope(start.epsp);
+  const double denominator = a.dot(Ca) + hardening_->slope(start.epsp);
   const double dlambda = Ca.dot(de) / denominator;
   MaterialPointState out = start;
   if (dlambda <= 0) {  // not loading after all: elastic (never a negative plastic multiplier)
@@ -125,7 +125,7 @@ MaterialPointUpdate J2PlaneStressPlasticity::update(const MaterialPointState& st
 MaterialPointState J2PlaneStressPlasticity::correctDrift(const MaterialPointState& state) const {
   MaterialPointState s = state;
   for (int iteration = 0; iteration < 20; ++iteration) {
-    const double sy = hardening_.yieldStress(s.epsp);
+    const double sy = hardening_->yieldStress(s.epsp);
     const double f = equivalentStress(s.stress) - sy;
     if (std::abs(f) <= 1e-12 * sy) break;
     if (f < 0) {
@@ -135,7 +135,7 @@ MaterialPointState J2PlaneStressPlasticity::correctDrift(const MaterialPointStat
     }
     const Eigen::Vector3d a = flowDirection(s.stress);
     const Eigen::Vector3d Ca = C_ * a;
-    const double dlambda = f / (a.dot(Ca) + hardening_.slope(s.epsp));
+    const double dlambda = f / (a.dot(Ca) + hardening_->slope(s.epsp));
     s.stress -= dlambda * Ca;
     s.epsp += dlambda;
   }

@@ -1,5 +1,6 @@
-// von Mises (J2) plasticity in the plane stress of a shell, with Swift isotropic hardening, in
-// the rate form of the static-explicit scheme (paper section 3.1).
+// von Mises (J2) plasticity in the plane stress of a shell, with isotropic hardening (the scene's
+// HardeningLaw: sigma_y(epsp) and H'(epsp)), in the rate form of the static-explicit scheme (paper
+// section 3.1).
 //
 // Components, in the corotational shell frame (meridian s, hoop theta, normal n):
 //   stress  sigma = (sigma_s, sigma_theta, tau_sn),  strain eps = (eps_s, eps_theta, gamma_sn),
@@ -20,9 +21,10 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <memory>
 
 #include "base/SheetParameters.hpp"
-#include "sheet_fem/SwiftHardening.hpp"
+#include "sheet_fem/HardeningLaw.hpp"
 
 namespace flexdie {
 
@@ -48,7 +50,7 @@ class J2PlaneStressPlasticity {
                                    double shear_factor = kShearFactor);
 
   const Eigen::Matrix3d& elasticMatrix() const { return C_; }
-  const SwiftHardening& hardening() const { return hardening_; }
+  const HardeningLaw& hardening() const { return *hardening_; }
   double youngsModulus() const { return E_; }
   double poissonsRatio() const { return nu_; }
 
@@ -91,7 +93,7 @@ class J2PlaneStressPlasticity {
   MaterialPointState plasticRateStep(const MaterialPointState& start,
                                      const Eigen::Vector3d& strain_increment) const;
 
-  SwiftHardening hardening_;
+  std::shared_ptr<const HardeningLaw> hardening_;
   double E_, nu_;
   Eigen::Matrix3d C_;
 };

@@ -1,6 +1,7 @@
 #include "sheet_fem/SwiftHardening.hpp"
 
 #include <cmath>
+#include <string>
 
 #include "base/Error.hpp"
 

@@ -95,9 +95,10 @@ TEST(SceneLoader, SceneAHoldsTheNumbersOfScenesMd) {
   ASSERT_TRUE(die.mooney_rivlin);
   EXPECT_EQ(sheet.elements, 33);
   EXPECT_DOUBLE_EQ(sheet.material.E, 69800.0);
-  EXPECT_DOUBLE_EQ(sheet.material.swift.K, 163.0);
-  EXPECT_DOUBLE_EQ(sheet.material.swift.n, 0.27);
-  EXPECT_DOUBLE_EQ(sheet.material.swift.eps0, 0.0055);
+  const auto& swift = std::get<SwiftHardeningParameters>(sheet.material.hardening);
+  EXPECT_DOUBLE_EQ(swift.K, 163.0);
+  EXPECT_DOUBLE_EQ(swift.n, 0.27);
+  EXPECT_DOUBLE_EQ(swift.eps0, 0.0055);
   EXPECT_EQ(die.nodes_radial * die.nodes_axial, 456);
   // E = 10, nu = 0.49 as a neo-Hookean solid: C10 = E / (4 (1 + nu)), C01 = 0,
   // K = E / (3 (1 - 2 nu)); the scene file gives them to 10 digits.
@@ -182,6 +183,34 @@ end { increments: 3 })";
   const std::string e = errorOf([&] { parseSheetBlock(text, "scene.textproto", "sheet"); });
   EXPECT_NE(e.find("scene.textproto:3:"), std::string::npos) << e;
   EXPECT_NE(e.find("missing field sheet.thickness"), std::string::npos) << e;
+}
+
+// The hardening oneof of proto/sheet.proto: a voce block gives the Voce law's parameters, a
+// material without a hardening block names the two it may have.
+TEST(SceneLoader, SheetHardeningIsTheBlockGiven) {
+  const std::string text = R"(name: "t"
+participant { role: "sheet"
+  [flexdie.sheet.sheet] {
+    blank_radius: 50 thickness: 1 mid_surface_z: 0 elements: 4
+    material { young_modulus: 1 poisson_ratio: 0.3 HARDENING }
+  }
+}
+loading { control: STROKE trial_increment: 0.1 }
+end { increments: 3 })";
+  std::string voce = text;
+  voce.replace(voce.find("HARDENING"), 9, "voce { sigma0: 40 q: 60 b: 12 }");
+  const SheetParameters sheet = parseSheetBlock(voce, "scene.textproto", "sheet");
+  ASSERT_TRUE(std::holds_alternative<VoceHardeningParameters>(sheet.material.hardening));
+  const auto& p = std::get<VoceHardeningParameters>(sheet.material.hardening);
+  EXPECT_EQ(p.sigma0, 40.0);
+  EXPECT_EQ(p.Q, 60.0);
+  EXPECT_EQ(p.b, 12.0);
+  std::string none = text;
+  none.replace(none.find("HARDENING"), 9, "");
+  const std::string e = errorOf([&] { parseSheetBlock(none, "scene.textproto", "sheet"); });
+  EXPECT_NE(e.find("scene.textproto:5:"), std::string::npos) << e;
+  EXPECT_NE(e.find("missing hardening block, swift { ... } or voce { ... }"), std::string::npos)
+      << e;
 }
 
 TEST(SceneLoader, OutOfRangeValueIsRejectedAtItsLine) {

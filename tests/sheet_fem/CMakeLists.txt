@@ -3,6 +3,7 @@ add_executable(test_sheet_fem
   BreakdownTest.cpp
   ClampedPlateTest.cpp
   CondensationTest.cpp
+  HardeningLawTest.cpp
   HydraulicBulgeTest.cpp
   MaterialLawTest.cpp
   RigidMotionTest.cpp

@@ -1,5 +1,6 @@
-// The material laws on their own (sheet_fem/SwiftHardening, sheet_fem/J2PlaneStressPlasticity):
-// pure functions against closed forms.
+// The material laws on their own (sheet_fem/SwiftHardening, sheet_fem/J2PlaneStressPlasticity;
+// the hardening laws through their interface in HardeningLawTest.cpp): pure functions against
+// closed forms.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -15,14 +16,14 @@ ElastoplasticMaterial al1060() {
   ElastoplasticMaterial m;
   m.E = 69800;
   m.nu = 0.3;
-  m.swift = {163.0, 0.27, 0.0055};
+  m.hardening = SwiftHardeningParameters{163.0, 0.27, 0.0055};
   return m;
 }
 
 // Reference: eq. (9) evaluated by hand; sigma_s = 163 * 0.0055^0.27 = 40.0 (docs/architecture.md, scene A).
 // Tolerances: 1e-12 relative (closed form), 0.05 MPa on the rounded table value.
 TEST(SwiftHardening, ClosedFormSlopeAndInverse) {
-  const SwiftHardening s(al1060().swift);
+  const SwiftHardening s(std::get<SwiftHardeningParameters>(al1060().hardening));
   EXPECT_NEAR(s.initialYieldStress(), 40.0, 0.05);
   for (double e : {0.0, 0.01, 0.1, 0.6}) {
     const double sy = 163.0 * std::pow(0.0055 + e, 0.27);
@@ -113,13 +114,14 @@ std::vector<PathPoint> drivePath(const J2PlaneStressPlasticity& law, bool equibi
 // sigma = K (eps0 + epsp)^n (the flow direction a = (1/2, 1/2, 0)). Solved by bisection.
 double closedForm(const ElastoplasticMaterial& m, bool equibiaxial, double eps) {
   const double c = equibiaxial ? m.E / (1 - m.nu) : m.E;
-  const double sy0 = m.swift.K * std::pow(m.swift.eps0, m.swift.n);
+  const SwiftHardeningParameters& swift = std::get<SwiftHardeningParameters>(m.hardening);
+  const double sy0 = swift.K * std::pow(swift.eps0, swift.n);
   if (c * eps <= sy0) return c * eps;
   double lo = sy0, hi = c * eps;
   for (int i = 0; i < 200; ++i) {
     const double sigma = 0.5 * (lo + hi);
     const double epsp = (eps - sigma / c) * (equibiaxial ? 2.0 : 1.0);
-    const double sy = m.swift.K * std::pow(m.swift.eps0 + epsp, m.swift.n);
+    const double sy = swift.K * std::pow(swift.eps0 + epsp, swift.n);
     (sy > sigma ? lo : hi) = sigma;
   }
   return 0.5 * (lo + hi);

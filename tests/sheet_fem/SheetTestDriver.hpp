@@ -39,7 +39,7 @@ inline SheetScene al1060Scene(FollowerPressureControl control, int elements = 33
   s.thickness_points = 5;
   s.material.E = 69800;
   s.material.nu = 0.3;
-  s.material.swift = {163.0, 0.27, 0.0055};
+  s.material.hardening = SwiftHardeningParameters{163.0, 0.27, 0.0055};
   s.pressure_control = control;
   scene.sheet = s;
   scene.loading.control =
@@ -56,7 +56,7 @@ inline SheetScene elasticPlateScene(double a, double t, int elements,
   scene.sheet.blank_radius = a;
   scene.sheet.thickness = t;
   scene.sheet.mid_surface_z = 0;
-  scene.sheet.material.swift = {1e9, 0.0, 0.5};
+  scene.sheet.material.hardening = SwiftHardeningParameters{1e9, 0.0, 0.5};
   return scene;
 }
 
