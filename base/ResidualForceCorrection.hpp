@@ -10,7 +10,10 @@
 
 namespace flexdie {
 
-// The divisor of a correction term in the trial right-hand side.
-inline double correctionStepEstimate(double last_r_min) { return std::clamp(last_r_min, 0.02, 1.0); }
+// The residual step fraction (BeginIncrement.residual_step_fraction on the wire, r_est in
+// docs/protocol.md): the divisor of a correction term in the trial right-hand side.
+inline double residualStepFraction(double last_r_min) {
+  return std::clamp(last_r_min, 0.02, 1.0);
+}
 
 }  // namespace flexdie

@@ -2,6 +2,7 @@
 # loop and the local participant. Plain C++ on flexdie_base only: the generated protobuf headers
 # are not on its include path, so the loop cannot see the wire format.
 add_library(flexdie_coupling
+  BreakdownDiagnosis.cpp
   Coupler.cpp
   HistoryWriter.cpp
   InterfaceForceCorrection.cpp
@@ -11,8 +12,11 @@ add_library(flexdie_coupling
   NodeToSegmentContact.cpp
   OutOfBalanceMonitor.cpp
   ParaViewCollection.cpp
+  PenaltyCoulombLaw.cpp
+  ProgressLine.cpp
   RigidToolSurface.cpp
   RMinimumControl.cpp
+  RunStatistics.cpp
   WorkerThread.cpp
 )
 target_include_directories(flexdie_coupling PUBLIC ${PROJECT_SOURCE_DIR})

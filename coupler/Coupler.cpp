@@ -1,14 +1,12 @@
 #include "coupler/Coupler.hpp"
 
-#include <unistd.h>
-
 #include <algorithm>
-#include <cstdio>
+#include <chrono>
 #include <filesystem>
 
 #include "base/Error.hpp"
 #include "base/ResidualForceCorrection.hpp"
-#include "base/Version.hpp"
+#include "coupler/BreakdownDiagnosis.hpp"
 #include "coupler/HistoryWriter.hpp"
 #include "coupler/InterfaceForceCorrection.hpp"
 #include "coupler/InterfaceSolveObserver.hpp"
@@ -35,7 +33,10 @@ std::vector<Target> targetsOf(const SceneParameters& scene) {
 }  // namespace
 
 Coupler::Coupler(SceneParameters scene, CouplerOptions options)
-    : scene_(std::move(scene)), options_(std::move(options)), start_(std::chrono::steady_clock::now()) {
+    : scene_(std::move(scene)),
+      options_(std::move(options)),
+      statistics_(scene_.participants.size()),
+      progress_(options_.progress, scene_.name) {
   if (!scene_.contacts.empty())
     contact_ = std::make_unique<NodeToSegmentContact>(scene_);
   std::filesystem::create_directories(options_.output_folder);
@@ -49,12 +50,12 @@ Coupler::~Coupler() = default;
 
 void Coupler::setParticipants(std::vector<std::unique_ptr<ParticipantLink>> participants) {
   FLEXDIE_ASSERT(peers_.empty(), "the coupler's participants are set once");
-  std::vector<Peer> peers;
+  std::vector<std::unique_ptr<ParticipantLink>> peers;
   for (const auto& p : scene_.participants) {
     const auto it = std::find_if(participants.begin(), participants.end(),
                                  [&](const auto& link) { return link && link->role() == p.role; });
     if (it == participants.end()) throw UserError("participant '" + p.role + "' is missing");
-    peers.push_back({std::move(*it), {}});
+    peers.push_back(std::move(*it));
   }
   for (const auto& link : participants)
     if (link)
@@ -76,7 +77,7 @@ long Coupler::run() {
     ++increment_;
     step(control, ends);
   }
-  for (auto& peer : peers_) peer.link->finish(increment_, "end condition reached");
+  for (auto& peer : peers_) peer->finish(increment_, "end condition reached");
   return increment_;
 }
 
@@ -89,7 +90,7 @@ IncrementLoad Coupler::trialLoad(long increment) const {
     case LoadControl::Pressure: load.pressure_increment = trial; break;
     case LoadControl::PoleRise: load.control_increment = trial; break;
   }
-  load.residual_step_fraction = correctionStepEstimate(last_r_min_);
+  load.residual_step_fraction = residualStepFraction(last_r_min_);
   return load;
 }
 
@@ -100,14 +101,14 @@ void Coupler::step(RMinimumControl& control, bool& ends) {
   if (contact_ && !interface_forces_)
     interface_forces_ = std::make_unique<InterfaceForceCorrection>(peers_.size());
   const InterfaceMismatch mismatch =
-      addInterfaceMismatch(blocks, correctionStepEstimate(last_r_min_), true);
+      addInterfaceMismatch(blocks, residualStepFraction(last_r_min_), true);
   const InterfaceSystem system(peerRoles(), std::move(blocks));
   const ContactContribution ties = linearTies(system, scene_.ties);
   if (contact_) contact_->prepare(system);
   ContactContribution contribution;
   const InterfaceSolution solution = solveTrial(system, ties, contribution);
   const double solve_s = since(solve_start);
-  interface_solve_s_ += solve_s;
+  statistics_.addInterfaceSolve(solve_s);
   const InterfaceSolve observed{false, increment_, system, contribution, solution, mismatch.added};
   if (observer_) observer_->solved(observed);
 
@@ -137,12 +138,12 @@ void Coupler::step(RMinimumControl& control, bool& ends) {
   std::vector<CommittedAnswer> committed;  // each participant's, in peers_ order
   if (iterate) iteration = iterateEquilibrium(system, decision.output_tags, next, committed);
   if (committed.empty())
-    for (auto& peer : peers_) committed.push_back(peer.link->collectCommitted());
+    for (auto& peer : peers_) committed.push_back(peer->collectCommitted());
 
   mergeSummaries(committed);
   recordIncrement(decision, iterate ? &iteration : nullptr, since(increment_start), solve_s, system,
                   solution);
-  progress(decision, ends);
+  progress_.show(increment_, merged_, decision, statistics_.elapsed(), ends);
   checkPenetration();
   if (goes_on) takeNextCondensed(committed);
 }
@@ -152,8 +153,8 @@ std::vector<CondensedSystem> Coupler::condensedSystems() {
   ahead_.clear();
   if (!blocks.empty()) return blocks;
   const IncrementLoad load = trialLoad(increment_);
-  for (auto& peer : peers_) peer.link->postBegin(load);
-  for (auto& peer : peers_) blocks.push_back(peer.link->collectCondensed());
+  for (auto& peer : peers_) peer->postBegin(load);
+  for (auto& peer : peers_) blocks.push_back(peer->collectCondensed());
   return blocks;
 }
 
@@ -182,12 +183,11 @@ InterfaceSolution Coupler::solveTrial(const InterfaceSystem& system,
 void Coupler::recoverTrial(const InterfaceSolution& solution, std::vector<LimitCandidate>& limits,
                            std::map<std::string, double>& increments) {
   for (std::size_t i = 0; i < peers_.size(); ++i)
-    peers_[i].link->postInterfaceIncrement(increment_,
-                                           {solution.dx[i], solution.point_forces[i]});
+    peers_[i]->postInterfaceIncrement(increment_, {solution.dx[i], solution.point_forces[i]});
   for (auto& peer : peers_) {
-    const Recovery recovery = peer.link->collectRecovery();
+    const Recovery recovery = peer->collectRecovery();
     for (const auto& l : recovery.limits)
-      limits.push_back({l.value, l.kind, peer.link->role(), l.where});
+      limits.push_back({l.value, l.kind, peer->role(), l.where});
     for (const auto& [name, value] : recovery.quantity_increments) increments.emplace(name, value);
   }
 }
@@ -198,10 +198,10 @@ StepDecision Coupler::decide(RMinimumControl& control, std::vector<LimitCandidat
     for (const auto& l : contact_->limits()) limits.push_back(l);
   StepDecision decision = control.decide(limits, merged_, increments);
   if (decision.r_min < scene_.numerics.min_step_fraction) {
-    throw NumericalBreakdown("increment " + std::to_string(increment_) + ": r_min = " +
-                             std::to_string(decision.r_min) + " below min_step_fraction, set by " +
-                             decision.controlling + likelyCause() + "; last committed state: " +
-                             committedState());
+    throw NumericalBreakdown(
+        "increment " + std::to_string(increment_) + ": r_min = " + std::to_string(decision.r_min) +
+        " below min_step_fraction, set by " + decision.controlling + likelyCause(merged_) +
+        "; last committed state: " + committedState(merged_));
   }
   ends = decision.ends || (scene_.end.increments && increment_ >= *scene_.end.increments);
   if (ends) decision.output_tags.push_back("final");
@@ -221,25 +221,18 @@ void Coupler::postCommit(const std::vector<Eigen::VectorXd>& contact_forces,
   }
   for (std::size_t i = 0; i < peers_.size(); ++i) {
     order.contact_forces = contact_forces[i];
-    peers_[i].link->postCommit(increment_, order);
+    peers_[i]->postCommit(increment_, order);
   }
 }
 
 void Coupler::mergeSummaries(const std::vector<CommittedAnswer>& committed) {
   merged_.clear();
   for (std::size_t i = 0; i < peers_.size(); ++i) {
-    Peer& peer = peers_[i];
-    const std::string& role = peer.link->role();
-    double busy = 0;  // the participant's own work in this increment [s]
+    const std::string& role = peers_[i]->role();
+    const double busy = statistics_.takePhases(i, committed[i].summary);
     for (const auto& [name, value] : committed[i].summary) {
-      if (name.rfind("time.", 0) == 0) {
-        if (name == "time.transport_s") {
-          peer.phases["transport"] = value;  // cumulative
-        } else {
-          peer.phases[name.substr(5, name.size() - 7)] += value;
-          busy += value;
-        }
-      } else if (name == "residual_norm") {  // the largest of the participants', and each one's
+      if (RunStatistics::isPhase(name)) continue;
+      if (name == "residual_norm") {  // the largest of the participants', and each one's
         merged_["residual_norm." + role] = value;
         merged_["residual_norm"] = std::max(merged_["residual_norm"], value);
       } else {
@@ -248,8 +241,7 @@ void Coupler::mergeSummaries(const std::vector<CommittedAnswer>& committed) {
     }
     merged_["seconds." + role] = busy;
     for (const auto& warning : out_of_balance_.observe(increment_, role, committed[i].summary))
-      std::fprintf(stderr, "%sflexdie-coupler: warning: %s\n", options_.progress ? "\n" : "",
-                   warning.c_str());
+      progress_.warn(warning);
   }
 }
 
@@ -262,22 +254,21 @@ void Coupler::recordIncrement(const StepDecision& decision, const EquilibriumIte
     merged_["equilibrium.reverted"] = iteration->reverted ? 1.0 : 0.0;
     merged_["equilibrium.diverged"] = iteration->diverged.empty() ? 0.0 : 1.0;
     merged_["seconds.equilibrium"] = iteration->seconds;
-    equilibrium_s_ += iteration->seconds;
+    statistics_.addEquilibrium(iteration->seconds);
   }
   merged_["seconds.increment"] = increment_seconds;
   merged_["seconds.interface_solve"] = solve_seconds;
   merged_["interface.unknowns"] = double(system.dofCount());
   if (scene_.output.coupling_study) merged_["interface.condition"] = solution.condition;
-  const LinkTraffic totals = trafficTotals();
-  merged_["bytes.increment"] = totals.bytes_sent + totals.bytes_received - bytes_moved_;
-  merged_["seconds.coupler_waiting"] = totals.seconds_waiting - seconds_waited_;
-  bytes_moved_ = totals.bytes_sent + totals.bytes_received;
-  seconds_waited_ = totals.seconds_waiting;
+  const RunStatistics::IncrementTraffic traffic =
+      statistics_.incrementTraffic(RunStatistics::totals(peers_));
+  merged_["bytes.increment"] = traffic.bytes;
+  merged_["seconds.coupler_waiting"] = traffic.seconds_waiting;
   if (contact_)
     for (const auto& [name, value] : contact_->summary()) merged_[name] = value;
   for (const auto& [role, value] : interface_mismatch_) merged_["interface_mismatch." + role] = value;
   for (const auto& tag : decision.output_tags) paraview_->add(paraviewTime(), peerRoles(), tag);
-  ++controlling_counts_[decision.controlling_kind];
+  statistics_.countControlling(decision.controlling_kind);
   history_->write(increment_, merged_, decision.r_min, decision.controlling);
 }
 
@@ -286,12 +277,12 @@ void Coupler::recordIncrement(const StepDecision& decision, const EquilibriumIte
 void Coupler::takeNextCondensed(std::vector<CommittedAnswer>& committed) {
   for (std::size_t i = 0; i < peers_.size(); ++i)
     ahead_.push_back(committed[i].next ? std::move(*committed[i].next)
-                                       : peers_[i].link->collectCondensed());
+                                       : peers_[i]->collectCondensed());
 }
 
 std::vector<std::string> Coupler::peerRoles() const {
   std::vector<std::string> roles;
-  for (const auto& peer : peers_) roles.push_back(peer.link->role());
+  for (const auto& peer : peers_) roles.push_back(peer->role());
   return roles;
 }
 
@@ -305,15 +296,16 @@ std::vector<Eigen::VectorXd> Coupler::contactForcesOf(const InterfaceSystem& sys
 }
 
 Coupler::InterfaceMismatch Coupler::addInterfaceMismatch(std::vector<CondensedSystem>& blocks,
-                                                         double r_est, bool record) {
+                                                         double residual_step_fraction,
+                                                         bool record) {
   InterfaceMismatch mismatch;
   if (!interface_forces_) return mismatch;
   for (std::size_t i = 0; i < blocks.size(); ++i) {
     mismatch.own_g.push_back(blocks[i].g);
     const InterfaceForceCorrection::Mismatch m = interface_forces_->mismatch(i, blocks[i].geometry.G);
-    mismatch.added.push_back(m.delta / r_est);
+    mismatch.added.push_back(m.delta / residual_step_fraction);
     blocks[i].g += mismatch.added.back();
-    if (record) interface_mismatch_[peers_[i].link->role()] = m.relative;
+    if (record) interface_mismatch_[peers_[i]->role()] = m.relative;
   }
   return mismatch;
 }
@@ -346,7 +338,7 @@ double Coupler::collectCorrections(std::vector<CondensedSystem>& blocks, std::st
   double residual = 0;
   diverged.clear();
   for (std::size_t i = 0; i < peers_.size(); ++i) {
-    CorrectionAnswer c = peers_[i].link->collectCorrection();
+    CorrectionAnswer c = peers_[i]->collectCorrection();
     // Without the Committed only when diverged: the Settle that undoes it follows.
     if (committed) committed->push_back(c.committed ? std::move(*c.committed) : CommittedAnswer{});
     if (!c.residualOnly()) {
@@ -358,7 +350,7 @@ double Coupler::collectCorrections(std::vector<CondensedSystem>& blocks, std::st
       blocks[i].symmetric = c.system.symmetric;
     }
     residual = std::max(residual, c.system.residual_norm);
-    if (!c.diverged.empty()) diverged = peers_[i].link->role() + ": " + c.diverged;
+    if (!c.diverged.empty()) diverged = peers_[i]->role() + ": " + c.diverged;
   }
   return residual;
 }
@@ -392,7 +384,7 @@ void Coupler::postCorrections(const std::vector<Eigen::VectorXd>& contact_forces
   for (std::size_t i = 0; i < peers_.size(); ++i) {
     CorrectionIncrement order{solution.dx[i], contact_forces[i], last, std::nullopt};
     if (last) order.next = next;
-    peers_[i].link->postCorrection(increment_, order);
+    peers_[i]->postCorrection(increment_, order);
   }
 }
 
@@ -403,7 +395,7 @@ void Coupler::postSettle(const InterfaceSystem& system, bool revert,
   const std::vector<Eigen::VectorXd> contact_forces = contactForcesOf(system);
   for (std::size_t i = 0; i < peers_.size(); ++i) {
     order.contact_forces = contact_forces[i];
-    peers_[i].link->postSettle(increment_, order);
+    peers_[i]->postSettle(increment_, order);
   }
 }
 
@@ -481,38 +473,6 @@ double Coupler::paraviewTime() const {
   return time;
 }
 
-LinkTraffic Coupler::trafficTotals() const {
-  LinkTraffic t;
-  for (const auto& peer : peers_) {
-    const LinkTraffic link = peer.link->traffic();
-    t.bytes_sent += link.bytes_sent;
-    t.bytes_received += link.bytes_received;
-    t.seconds_waiting += link.seconds_waiting;
-  }
-  return t;
-}
-
-std::string Coupler::committedState() const {
-  // The state the run stopped in, for the diagnosis (e.g. a die crushed in a corner: its
-  // smallest det F far below 1 while the mean pressure is a few MPa).
-  std::string state;
-  for (const char* key : {"h", "stroke", "die_min_jacobian", "die_mean_pressure", "residual_norm",
-                          "contact.max_penetration"})
-    if (const auto it = merged_.find(key); it != merged_.end())
-      state += std::string(state.empty() ? "" : ", ") + key + " = " + std::to_string(it->second);
-  return state;
-}
-
-std::string Coupler::likelyCause() const {
-  // A die whose smallest det F has fallen far below 1 while its mean pressure is moderate is
-  // crushed locally (a stagnation corner): its strain increment per trial grows without bound.
-  const auto j = merged_.find("die_min_jacobian");
-  if (j != merged_.end() && j->second < kCrushedJacobian)
-    return " (likely cause: the die is crushed locally, its smallest det F is " + std::to_string(j->second) +
-           " < " + std::to_string(kCrushedJacobian) + ")";
-  return "";
-}
-
 void Coupler::checkPenetration() const {
   // A penalty contact that lets the bodies overlap by more than a fraction of the thinner body's
   // thickness (a sheet's t0, Surface::thickness) gives a wrong answer, not a less accurate one:
@@ -528,29 +488,13 @@ void Coupler::checkPenetration() const {
         " exceeds numerics.max_penetration_fraction = " + std::to_string(fraction) +
         " of the thickness " + std::to_string(pair.thickness) + " mm (" + std::to_string(bound) +
         " mm): the penalty no longer holds the contact (raise numerics.normal_penalty_factor, "
-        "or the step limits); last committed state: " + committedState());
+        "or the step limits); last committed state: " +
+        committedState(merged_));
   }
 }
 
-void Coupler::progress(const StepDecision& decision, bool final) {
-  if (!options_.progress) return;
-  // On a terminal one live line; in a log (not a terminal) a line every 2 s and the last one.
-  static const bool terminal = isatty(2);
-  if (!terminal && !final && since(start_) - last_progress_s_ < 2.0) return;
-  last_progress_s_ = since(start_);
-  auto value = [&](const char* key) {
-    const auto it = merged_.find(key);
-    return it == merged_.end() ? std::string("-") : std::to_string(it->second).substr(0, 8);
-  };
-  std::fprintf(stderr, "%s[%s] increment %ld  stroke %s  h %s  r_min %.4f  %-34.34s  %.1f s%s",
-               terminal ? "\r" : "", scene_.name.c_str(), increment_, value("stroke").c_str(), value("h").c_str(),
-               decision.r_min, decision.controlling.c_str(), since(start_),
-               final || !terminal ? "\n" : "");
-  std::fflush(stderr);
-}
-
 void Coupler::abortAll(const std::string& reason, const std::string& output_tag) noexcept {
-  for (auto& peer : peers_) peer.link->abort(increment_, reason, output_tag);
+  for (auto& peer : peers_) peer->abort(increment_, reason, output_tag);
   if (output_tag.empty() || peers_.empty()) return;
   try {
     paraview_->add(paraviewTime(), peerRoles(), output_tag);
@@ -568,34 +512,9 @@ RunRecord Coupler::record(bool completed, const std::string& end_reason) const {
   r.increments = increment_;
   r.end_reason = end_reason;
   r.completed = completed;
-  r.controlling_limits = controlling_counts_;
   r.final_summary = merged_;
   r.warnings = out_of_balance_.warnings();
-  const LinkTraffic totals = trafficTotals();
-  ProcessRecord coupler;
-  coupler.role = "coupler";
-  coupler.software = std::string("flexdie-coupler ") + kSoftwareVersion;
-  coupler.wall_time_s = since(start_);
-  coupler.phases_s["interface_solve"] = interface_solve_s_;
-  // The whole equilibrium iteration as the coupler saw it (its solves, and waiting for the
-  // participants, whose own part is their phase "equilibrium"; it includes their condensation
-  // of the next increment, which rides on the last correction).
-  coupler.phases_s["equilibrium"] = equilibrium_s_;
-  coupler.phases_s["transport"] = totals.seconds_waiting;
-  coupler.bytes_sent = static_cast<std::uint64_t>(totals.bytes_sent);
-  coupler.bytes_received = static_cast<std::uint64_t>(totals.bytes_received);
-  r.processes.push_back(std::move(coupler));
-  for (const auto& peer : peers_) {
-    ProcessRecord p;
-    p.role = peer.link->role();
-    p.software = peer.link->software();
-    p.phases_s = peer.phases;
-    for (const auto& [phase, seconds] : peer.phases) p.wall_time_s += seconds;
-    const LinkTraffic traffic = peer.link->traffic();
-    p.bytes_sent = static_cast<std::uint64_t>(traffic.bytes_received);
-    p.bytes_received = static_cast<std::uint64_t>(traffic.bytes_sent);
-    r.processes.push_back(std::move(p));
-  }
+  statistics_.fill(r, peers_);
   return r;
 }
 

@@ -10,7 +10,6 @@
 #pragma once
 
 #include <Eigen/Dense>
-#include <chrono>
 #include <csignal>
 #include <map>
 #include <memory>
@@ -22,7 +21,9 @@
 #include "base/RunRecord.hpp"
 #include "base/SceneParameters.hpp"
 #include "coupler/OutOfBalanceMonitor.hpp"
+#include "coupler/ProgressLine.hpp"
 #include "coupler/RMinimumControl.hpp"
+#include "coupler/RunStatistics.hpp"
 
 namespace flexdie {
 
@@ -68,10 +69,6 @@ class Coupler {
   const std::map<std::string, double>& summary() const { return merged_; }
 
  private:
-  struct Peer {
-    std::unique_ptr<ParticipantLink> link;
-    std::map<std::string, double> phases;  // seconds per phase, summed (run.json)
-  };
   // The interface part of the residual-force correction added to the blocks' g.
   struct InterfaceMismatch {
     std::vector<Eigen::VectorXd> own_g;  // each participant's own g (empty without contact)
@@ -139,33 +136,27 @@ class Coupler {
                   const std::vector<std::string>& output_tags,
                   const std::optional<IncrementLoad>& next);
   // The interface part of the residual-force correction (InterfaceForceCorrection): adds each
-  // participant's mismatch delta_i / r_est to its g. `record`: keep |delta_i| / |G_i^T f_c,i|
-  // for the history.
-  InterfaceMismatch addInterfaceMismatch(std::vector<CondensedSystem>& blocks, double r_est,
-                                         bool record);
+  // participant's mismatch delta_i / residual_step_fraction to its g. `record`: keep
+  // |delta_i| / |G_i^T f_c,i| for the history.
+  InterfaceMismatch addInterfaceMismatch(std::vector<CondensedSystem>& blocks,
+                                         double residual_step_fraction, bool record);
   // F_i += r (S_i x_i - own g_i) for every participant (nothing without contact).
   void addGivenForces(const InterfaceSystem& system, const InterfaceSolution& solution,
                       const std::vector<Eigen::VectorXd>& own_g, double r);
   // The contact's total forces of every participant into the InterfaceForceCorrection.
   void takeContactForces(const std::vector<Eigen::VectorXd>& contact_forces);
-  // The trial load of `increment`, with the residual step fraction of the last committed r_min.
+  // The trial load of `increment`, with the residual step fraction of last_r_min_.
   IncrementLoad trialLoad(long increment) const;
   std::vector<std::string> peerRoles() const;  // in peers_ order
   // The contact's total forces on each participant's points, in peers_ order (each empty without
   // contact).
   std::vector<Eigen::VectorXd> contactForcesOf(const InterfaceSystem& system) const;
-  void progress(const StepDecision& decision, bool final);
-  static constexpr double kCrushedJacobian = 0.25;  // die det F below this: crushed locally
-  std::string likelyCause() const;     // a cause for an r_min breakdown, if the state shows one
-  std::string committedState() const;  // h, stroke, die J and pressure, residual, penetration
   double paraviewTime() const;
-  // The coupler's traffic over all its links so far (run.json, and per increment).
-  LinkTraffic trafficTotals() const;
   void checkPenetration() const;       // NumericalBreakdown beyond max_penetration_fraction t0
 
   SceneParameters scene_;
   CouplerOptions options_;
-  std::vector<Peer> peers_;       // in the scene's participant order
+  std::vector<std::unique_ptr<ParticipantLink>> peers_;  // in the scene's participant order
   std::vector<CondensedSystem> ahead_;  // the next increment's, sent with the Committed
   InterfaceSolveObserver* observer_ = nullptr;
   std::unique_ptr<HistoryWriter> history_;
@@ -175,19 +166,14 @@ class Coupler {
   double last_r_min_ = 1;  // of the last committed increment
   std::unique_ptr<ParaViewCollection> paraview_;
   std::map<std::string, double> merged_;
-  std::map<std::string, long> controlling_counts_;
   OutOfBalanceMonitor out_of_balance_;
-  double interface_solve_s_ = 0;
-  double equilibrium_s_ = 0;   // iterateEquilibrium, wall time
-  double bytes_moved_ = 0;     // bytes sent + received over all links so far
-  double seconds_waited_ = 0;  // time spent waiting for answers so far [s]
-  double last_progress_s_ = -1e9;  // when the last progress line was printed (not a terminal)
+  RunStatistics statistics_;
+  ProgressLine progress_;
   long increment_ = 0;
   // Equilibrium iteration back-off (Coupler::step).
   static constexpr long kMaxEquilibriumBackoff = 64;
   int failed_iterations_ = 0;  // undone iterations in a row
   long iterate_from_ = 0;      // the next increment that may iterate
-  std::chrono::steady_clock::time_point start_;
   static inline volatile std::sig_atomic_t stop_signal_ = 0;
 };
 

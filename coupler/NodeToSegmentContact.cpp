@@ -29,6 +29,7 @@ NodeToSegmentContact::NodeToSegmentContact(const SceneParameters& scene)
     : pair_parameters_(scene.contacts),
       normal_factor_(scene.numerics.normal_penalty_factor),
       tangential_factor_(scene.numerics.tangential_penalty_factor) {
+  for (const auto& p : pair_parameters_) laws_.emplace_back(p.friction);
   for (const auto& t : scene.rigid_tools) tools_.emplace_back(t);
 }
 
@@ -80,6 +81,14 @@ void NodeToSegmentContact::project(const InterfaceSystem& system, const Eigen::M
     c.candidate = cp.beyond_ends == 0;  // past the tool's ends: no partner (as for segments)
     return;
   }
+  projectOnSegments(system, x, c);
+}
+
+// The nearest of a deformable master's segments, with the smoothed normal there.
+void NodeToSegmentContact::projectOnSegments(const InterfaceSystem& system,
+                                             const Eigen::Matrix2Xd& x, ContactPoint& c) const {
+  const Pair& pair = pairs_[c.pair];
+  const Eigen::Vector2d xs = x.col(c.slave);
   double best = std::numeric_limits<double>::infinity();
   bool beyond_end = false;
   const auto& m = pair.master_points;
@@ -112,49 +121,44 @@ void NodeToSegmentContact::project(const InterfaceSystem& system, const Eigen::M
       c.gap = (xs - (xa + xi * d)).dot(c.normal);
     }
   }
-  // Smoothed normal: the nodal normals (mean of the two adjacent segments' normals) interpolated
-  // along the segment, so the normal, and with it a contact force, turns continuously as the
-  // contact point slides over a node instead of jumping by the kink angle.
-  if (c.candidate && m.size() > 2) {
-    auto segmentNormal = [&](std::size_t j) {
-      const Eigen::Vector2d d = x.col(system.globalPoint(pair.master_block, m[j + 1])) -
-                                x.col(system.globalPoint(pair.master_block, m[j]));
-      return outwardNormal(d.normalized(), pair.master_side);
-    };
-    std::size_t j = 0;
-    while (system.globalPoint(pair.master_block, m[j]) != c.master_a) ++j;
-    const Eigen::Vector2d n = segmentNormal(j);
-    const Eigen::Vector2d na = j > 0 ? (n + segmentNormal(j - 1)).normalized() : n;
-    const Eigen::Vector2d nb = j + 2 < m.size() ? (n + segmentNormal(j + 1)).normalized() : n;
-    const Eigen::Vector2d xc = (1 - c.xi) * x.col(c.master_a) + c.xi * x.col(c.master_b);
-    c.normal = ((1 - c.xi) * na + c.xi * nb).normalized();
-    const Eigen::Vector2d t(-c.normal.y(), c.normal.x());
-    c.tangent = t.dot(c.tangent) >= 0 ? t : Eigen::Vector2d(-t);
-    c.gap = (xs - xc).dot(c.normal);
-  }
+  if (c.candidate && m.size() > 2) smoothNormal(system, x, c);
   // A slave beyond the end of the whole master surface whose nearest remaining candidate is only
   // a segment's end node has no partner: taking that node's segment would give a false normal
   // and a false penetration (seen at the die's top outer corner beside the clamped sheet edge).
   if (beyond_end && c.candidate && (c.xi == 0.0 || c.xi == 1.0)) c.candidate = false;
 }
 
+// Smoothed normal: the nodal normals (mean of the two adjacent segments' normals) interpolated
+// along the segment, so the normal, and with it a contact force, turns continuously as the
+// contact point slides over a node instead of jumping by the kink angle.
+void NodeToSegmentContact::smoothNormal(const InterfaceSystem& system, const Eigen::Matrix2Xd& x,
+                                        ContactPoint& c) const {
+  const Pair& pair = pairs_[c.pair];
+  const auto& m = pair.master_points;
+  const Eigen::Vector2d xs = x.col(c.slave);
+  auto segmentNormal = [&](std::size_t j) {
+    const Eigen::Vector2d d = x.col(system.globalPoint(pair.master_block, m[j + 1])) -
+                              x.col(system.globalPoint(pair.master_block, m[j]));
+    return outwardNormal(d.normalized(), pair.master_side);
+  };
+  std::size_t j = 0;
+  while (system.globalPoint(pair.master_block, m[j]) != c.master_a) ++j;
+  const Eigen::Vector2d n = segmentNormal(j);
+  const Eigen::Vector2d na = j > 0 ? (n + segmentNormal(j - 1)).normalized() : n;
+  const Eigen::Vector2d nb = j + 2 < m.size() ? (n + segmentNormal(j + 1)).normalized() : n;
+  const Eigen::Vector2d xc = (1 - c.xi) * x.col(c.master_a) + c.xi * x.col(c.master_b);
+  c.normal = ((1 - c.xi) * na + c.xi * nb).normalized();
+  const Eigen::Vector2d t(-c.normal.y(), c.normal.x());
+  c.tangent = t.dot(c.tangent) >= 0 ? t : Eigen::Vector2d(-t);
+  c.gap = (xs - xc).dot(c.normal);
+}
+
 void NodeToSegmentContact::prepare(const InterfaceSystem& system) {
   if (!set_up_) setUp(system);
   const Eigen::Matrix2Xd x = system.points();
-  const Eigen::VectorXd k = system.pointStiffness();
   statistics_ = {};
   statistics_.pair_penetration.assign(pairs_.size(), 0.0);
-  // One penalty scale per contact pair: the median over its slave points of the smaller of each
-  // point's two condensed stiffnesses. The smaller one is the material's: at a wall or an axis
-  // the other includes the essential condition's penalty, which must not enter the contact's.
-  std::vector<double> pair_scale(pairs_.size(), 0.0);
-  for (std::size_t k_pair = 0; k_pair < pairs_.size(); ++k_pair) {
-    std::vector<double> s;
-    for (const auto& c : points_)
-      if (c.pair == k_pair) s.push_back(std::min(k[2 * c.slave], k[2 * c.slave + 1]));
-    std::nth_element(s.begin(), s.begin() + s.size() / 2, s.end());
-    if (!s.empty()) pair_scale[k_pair] = s[s.size() / 2];
-  }
+  const std::vector<double> pair_scale = pairPenaltyScales(system);
   for (auto& c : points_) {
     c.flips = 0;
     project(system, x, c);
@@ -165,7 +169,7 @@ void NodeToSegmentContact::prepare(const InterfaceSystem& system) {
       continue;
     }
     const double touch = 1e-9 * pairs_[c.pair].length_scale;
-    if (!active(c) && (c.gap <= touch || c.touching)) switchState(c, touchState(c));
+    if (!active(c) && (c.gap <= touch || c.touching)) switchState(c, law(c).touchState());
     c.touching = false;
     c.flips = 0;
     if (active(c)) {
@@ -176,10 +180,20 @@ void NodeToSegmentContact::prepare(const InterfaceSystem& system) {
   }
 }
 
-Eigen::Vector2d NodeToSegmentContact::forceDirection(const ContactPoint& c) const {
-  if (c.state == ContactState::Slip)
-    return c.normal - c.slip_sign * pair_parameters_[c.pair].friction * c.tangent;
-  return c.normal;
+// One penalty scale per contact pair: the median over its slave points of the smaller of each
+// point's two condensed stiffnesses. The smaller one is the material's: at a wall or an axis
+// the other includes the essential condition's penalty, which must not enter the contact's.
+std::vector<double> NodeToSegmentContact::pairPenaltyScales(const InterfaceSystem& system) const {
+  const Eigen::VectorXd k = system.pointStiffness();
+  std::vector<double> pair_scale(pairs_.size(), 0.0);
+  for (std::size_t k_pair = 0; k_pair < pairs_.size(); ++k_pair) {
+    std::vector<double> s;
+    for (const auto& c : points_)
+      if (c.pair == k_pair) s.push_back(std::min(k[2 * c.slave], k[2 * c.slave + 1]));
+    std::nth_element(s.begin(), s.begin() + s.size() / 2, s.end());
+    if (!s.empty()) pair_scale[k_pair] = s[s.size() / 2];
+  }
+  return pair_scale;
 }
 
 ContactContribution NodeToSegmentContact::contribution(const InterfaceSystem& system) const {
@@ -189,11 +203,10 @@ ContactContribution NodeToSegmentContact::contribution(const InterfaceSystem& sy
   out.f = Eigen::VectorXd::Zero(m2);
   for (const auto& c : points_) {
     if (!active(c)) continue;
-    Eigen::Matrix2d E = c.beta_n * forceDirection(c) * c.normal.transpose();
-    if (c.state == ContactState::Stick) E += c.beta_t * c.tangent * c.tangent.transpose();
-    if (c.state == ContactState::Slip && pair_parameters_[c.pair].friction > 0)
-      out.symmetric = false;
-    const Eigen::Vector2d f = -c.beta_n * c.gap / gapScale() * forceDirection(c);
+    const Eigen::Matrix2d E = law(c).tangent(c, c.normal, c.tangent);
+    if (law(c).unsymmetric(c)) out.symmetric = false;
+    const Eigen::Vector2d f =
+        law(c).gapForce(c, c.gap, residualStepFraction(), c.normal, c.tangent);
     // N_c: +1 on the slave, -(1 - xi), -xi on the master's segment ends.
     const std::pair<Eigen::Index, double> nc[3] = {
         {c.slave, 1.0}, {c.master_a, -(1 - c.xi)}, {c.master_b, -c.xi}};
@@ -213,11 +226,6 @@ ContactContribution NodeToSegmentContact::contribution(const InterfaceSystem& sy
   return out;
 }
 
-// A point coming into contact sticks where there is friction and slips where there is none.
-ContactState NodeToSegmentContact::touchState(const ContactPoint& c) const {
-  return pair_parameters_[c.pair].friction > 0 ? ContactState::Stick : ContactState::Slip;
-}
-
 void NodeToSegmentContact::switchState(ContactPoint& c, ContactState to) {
   if (to == ContactState::Free) c.lambda_n = c.lambda_t = 0;
   if (to == ContactState::Slip)
@@ -235,72 +243,55 @@ void NodeToSegmentContact::relativeMotion(ContactPoint& c, const Eigen::VectorXd
   c.dgap_t = c.tangent.dot(rel);
 }
 
-// eqs. (13)-(16): an active point's force increments for its relative motion, with the gap term.
-void NodeToSegmentContact::forceIncrements(ContactPoint& c) const {
-  c.dlambda_n = -c.beta_n * (c.dgap_n + c.gap / gapScale());
-  c.dlambda_t = c.state == ContactState::Stick ? -c.beta_t * c.dgap_t
-                                               : -c.slip_sign * pair_parameters_[c.pair].friction *
-                                                         (c.lambda_n + c.dlambda_n) -
-                                                     c.lambda_t;
-}
-
 int NodeToSegmentContact::evaluate(const Eigen::VectorXd& d) {
   int switched = 0;
   for (auto& c : points_) {
     relativeMotion(c, d);
     c.dlambda_n = c.dlambda_t = 0;
-    if (!active(c)) {
-      // Whatever its flips: a grazing point that separates when in contact and would touch at
-      // once when free is switched in again, and from the third flip on it is held in contact
-      // for the increment (the chatter hold of the active branch, counted). Left free, its r4
-      // shrinks geometrically to a zero step.
-      if (c.candidate && c.gap > 0 && c.gap + c.dgap_n < 0 &&
-          c.gap < kImmediateTouchFraction * -c.dgap_n) {
-        switchState(c, touchState(c));
-        ++switched;
-      }
-      continue;
-    }
-    const double mu = pair_parameters_[c.pair].friction;
-    forceIncrements(c);
-    if (c.flips >= 3) {  // chatter: hold the point in contact for this increment
-      ++statistics_.chatter;
-      continue;
-    }
-    const double scale = std::max(std::abs(c.lambda_n), std::abs(c.dlambda_n));
-    // r = 0 changes: a point with no force that would pull apart separates now; a sticking
-    // point that would reach the friction cone within kImmediateFraction of the trial slips now
-    // (it lies on the cone up to round-off of an earlier landing; its r5 would be a zero step).
-    const double r5 = stickSlipFraction(c);
-    if (c.lambda_n <= 1e-12 * scale && c.dlambda_n < 0) {
-      switchState(c, ContactState::Free);
-      ++switched;
-    } else if (mu > 0 && c.state == ContactState::Stick && r5 < kImmediateFraction) {
-      // On the cone (or a new contact with no force yet) and pushed outward: slips now, in the
-      // direction of the trial's tangential force.
-      switchState(c, ContactState::Slip);
-      c.slip_sign = c.lambda_t + c.dlambda_t > 0 ? -1 : 1;
-      ++switched;
-    } else if (mu > 0 && c.state == ContactState::Slip && c.slip_sign * c.dgap_t < 0) {
-      switchState(c, ContactState::Stick);  // the slip reverses: sticks now
-      ++switched;
-    }
+    switched += active(c) ? switchActive(c) : switchFree(c);
   }
   statistics_.resolves += switched > 0;
   return switched;
 }
 
-// r5: the fraction of the trial at which a sticking point's tangential force reaches the
-// friction cone, |lambda_t + r dlambda_t| = mu (lambda_n + r dlambda_n); 1 if it stays inside
-// within the trial, 0 if it is on or beyond the cone and pushed outward.
-double NodeToSegmentContact::stickSlipFraction(const ContactPoint& c) const {
-  const double mu = pair_parameters_[c.pair].friction;
-  if (!(mu > 0) || c.state != ContactState::Stick) return 1;
-  const double lt = c.lambda_t + c.dlambda_t, ln = c.lambda_n + c.dlambda_n;
-  if (std::abs(lt) <= mu * ln) return 1;
-  const double s = lt > 0 ? 1.0 : -1.0;
-  const double r = (s * mu * c.lambda_n - c.lambda_t) / (c.dlambda_t - s * mu * c.dlambda_n);
-  return std::clamp(r, 0.0, 1.0);
+// Whatever its flips: a grazing point that separates when in contact and would touch at once
+// when free is switched in again, and from the third flip on it is held in contact for the
+// increment (the chatter hold of switchActive, counted). Left free, its r4 shrinks
+// geometrically to a zero step.
+bool NodeToSegmentContact::switchFree(ContactPoint& c) {
+  if (!(c.candidate && c.gap > 0 && c.gap + c.dgap_n < 0 &&
+        c.gap < kImmediateTouchFraction * -c.dgap_n))
+    return false;
+  switchState(c, law(c).touchState());
+  return true;
+}
+
+// An active point's trial force increments, and its switch due at r = 0: a point with no force
+// that would pull apart separates now; a sticking point that would reach the friction cone
+// within kImmediateFraction of the trial slips now (it lies on the cone up to round-off of an
+// earlier landing; its r5 would be a zero step); a slipping point whose slip reverses sticks.
+bool NodeToSegmentContact::switchActive(ContactPoint& c) {
+  const bool friction = law(c).frictional();
+  forceIncrements(c);
+  if (c.flips >= 3) {  // chatter: hold the point in contact for this increment
+    ++statistics_.chatter;
+    return false;
+  }
+  const double scale = std::max(std::abs(c.lambda_n), std::abs(c.dlambda_n));
+  const double r5 = law(c).stickSlipFraction(c);
+  if (c.lambda_n <= 1e-12 * scale && c.dlambda_n < 0) {
+    switchState(c, ContactState::Free);
+  } else if (friction && c.state == ContactState::Stick && r5 < kImmediateFraction) {
+    // On the cone (or a new contact with no force yet) and pushed outward: slips now, in the
+    // direction of the trial's tangential force.
+    switchState(c, ContactState::Slip);
+    c.slip_sign = c.lambda_t + c.dlambda_t > 0 ? -1 : 1;
+  } else if (friction && c.state == ContactState::Slip && c.slip_sign * c.dgap_t < 0) {
+    switchState(c, ContactState::Stick);  // the slip reverses: sticks now
+  } else {
+    return false;
+  }
+  return true;
 }
 
 std::string NodeToSegmentContact::describe(const ContactPoint& c) const {
@@ -320,43 +311,25 @@ std::vector<LimitCandidate> NodeToSegmentContact::limits() const {
       continue;
     }
     if (c.flips >= 3) continue;
-    if (c.lambda_n + c.dlambda_n < 0 && c.lambda_n > 0)
-      out.push_back({c.lambda_n / -c.dlambda_n, "r4", "coupler", describe(c) + " separates"});
-    if (const double r = stickSlipFraction(c); r < 1)
+    if (const double r = law(c).separationFraction(c); r < 1)
+      out.push_back({r, "r4", "coupler", describe(c) + " separates"});
+    if (const double r = law(c).stickSlipFraction(c); r < 1)
       out.push_back({r, "r5", "coupler", describe(c) + " starts to slip"});
   }
   return out;
 }
 
 void NodeToSegmentContact::commit(double r) {
-  last_r_ = r;
+  last_r_min_ = r;
   for (auto& c : points_) {
     if (active(c)) {
-      land(c, r);
+      law(c).land(c, r);
     } else if (c.candidate && c.gap > 0 &&
                c.gap + r * c.dgap_n <= 1e-9 * std::max(c.gap, pairs_[c.pair].length_scale)) {
       c.touching = true;
     }
   }
   countStates();
-}
-
-// An active point advanced by r times its trial force increments; it leaves contact where its
-// force vanishes and slips where it reaches the friction cone.
-void NodeToSegmentContact::land(ContactPoint& c, double r) {
-  c.lambda_n += r * c.dlambda_n;
-  c.lambda_t += r * c.dlambda_t;
-  const double mu = pair_parameters_[c.pair].friction;
-  const double scale = std::abs(c.dlambda_n) + std::abs(c.lambda_n);
-  if (c.lambda_n <= 1e-9 * scale) {
-    c.state = ContactState::Free;  // landed where the force vanishes
-    c.lambda_n = c.lambda_t = 0;
-  } else if (mu > 0 && c.state == ContactState::Stick &&
-             std::abs(c.lambda_t) >= mu * c.lambda_n * (1 - 1e-9)) {
-    c.state = ContactState::Slip;  // landed on the friction cone
-    c.slip_sign = c.lambda_t > 0 ? -1 : 1;
-  }
-  if (c.state == ContactState::Slip) c.lambda_t = -c.slip_sign * mu * c.lambda_n;
 }
 
 void NodeToSegmentContact::countStates() {
@@ -387,8 +360,8 @@ void NodeToSegmentContact::commitCorrection(const Eigen::VectorXd& d) {
   for (auto& c : points_) {
     if (!active(c)) continue;
     relativeMotion(c, d);
-    forceIncrements(c);  // the whole gap: gapScale() is 1 while correcting
-    land(c, 1.0);
+    forceIncrements(c);  // the whole gap: residualStepFraction() is 1 while correcting
+    law(c).land(c, 1.0);
   }
   correcting_ = false;
   countStates();

@@ -1,22 +1,14 @@
 // Node-to-segment penalty contact with Coulomb friction (paper section 3.2, eqs. 11-16), in the
-// coupler, on the stacked interface point displacements d = G x of all participants.
+// coupler, on the stacked interface point displacements d = G x of all participants: the search
+// (which master point a slave meets, its normal, tangent and gap), the penalties and the contact
+// state machine. The force law of a contact point is PenaltyCoulombLaw's.
 //
 // For a slave point s and its contact point c on a master segment (a, b) at parameter xi (or on
 // a rigid tool), with the master's outward normal n and tangent t at c:
 //   relative displacement   du_rel = N_c d = d_s - (1 - xi) d_a - xi d_b        (eq. 12, N_c)
 //   gap                     g = (x_s - x_c) . n    (g < 0: penetration)
-//   contact force on s      f_s = lambda_n n + lambda_t t  (lambda_n >= 0 compressive)
-//   stick:  d(lambda_n) = -beta_n (n . du_rel + g0),  d(lambda_t) = -beta_t (t . du_rel)
-//   slip:   d(lambda_n) as above,  lambda_t = -s mu lambda_n  (s the slip direction)
-// so the force increments on the points are  fc - Kc d  with                       (eq. 13-16)
-//   Kc = sum N_c^T E_ct N_c,  E_stick = beta_n n n^T + beta_t t t^T,
-//   E_slip = beta_n (n - s mu t) n^T  (non-symmetric: UMFPACK),  fc = -sum N_c^T beta_n g0 m,
-// where g0 is the gap of an active point at the start of the increment, closed within it
-// (eq. 13's gap-rate term): a penetration is pushed out, an open gap lowers the point's force
-// (it separates when the force reaches zero, r4), so force and gap stay consistent; and
-// m = n (stick) or n - s mu t (slip). g0 is a correction, not a rate: like the participants'
-// out-of-balance forces it enters divided by the last r_min clamped to [0.02, 1] (gapScale()),
-// so a step of about the last one's size closes all of it.
+// and the law's force increment fc - E du_rel gives on the points               (eqs. 13-16)
+//   Kc = sum N_c^T E N_c  (non-symmetric with slip: UMFPACK),  fc = sum N_c^T fc_c.
 // Each pair's length scale, for the tolerance of a touch, is the thickness its surfaces declare
 // (the smaller positive Surface::thickness: a sheet's t0), 1 mm between bulk bodies.
 // Penalties are relative to the slaves' condensed stiffness, one value per contact pair:
@@ -45,30 +37,24 @@
 #include "base/ResidualForceCorrection.hpp"
 #include "base/SceneParameters.hpp"
 #include "coupler/InterfaceSystem.hpp"
+#include "coupler/PenaltyCoulombLaw.hpp"
 #include "coupler/RMinimumControl.hpp"
 #include "coupler/RigidToolSurface.hpp"
 
 namespace flexdie {
 
-enum class ContactState { Free, Stick, Slip };
-
-struct ContactPoint {
+// A slave point: its force state (the law's, with the trial increment of the last solve), its
+// place in the state machine and the geometry of the current increment (start of it).
+struct ContactPoint : ContactForceState {
   std::size_t pair = 0;
   int slave_local = 0;              // the slave's point index in its participant
   Eigen::Index slave = -1;          // global point index
-  ContactState state = ContactState::Free;
-  double lambda_n = 0, lambda_t = 0;  // total contact force on the slave along n, t [N]
-  int slip_sign = 0;                // s: +1 slides along +t relative to the master, -1 along -t
   bool touching = false;            // landed on the master by the last step's r4
   int flips = 0;                    // state switches inside the current increment
-  // Geometry of the current increment (start of it).
   bool candidate = false;           // projects onto the master
   Eigen::Index master_a = -1, master_b = -1;  // global points of the master segment (-1: rigid)
   double xi = 0, gap = 0;
   Eigen::Vector2d normal = Eigen::Vector2d::Zero(), tangent = Eigen::Vector2d::Zero();
-  double beta_n = 0, beta_t = 0;
-  // Trial increment (r = 1) of the last solve.
-  double dgap_n = 0, dgap_t = 0, dlambda_n = 0, dlambda_t = 0;
 };
 
 struct ContactStatistics {
@@ -133,27 +119,37 @@ class NodeToSegmentContact {
   };
   void setUp(const InterfaceSystem& system);
   void project(const InterfaceSystem& system, const Eigen::Matrix2Xd& x, ContactPoint& c) const;
-  Eigen::Vector2d forceDirection(const ContactPoint& c) const;  // m = n or n - s mu t
-  double stickSlipFraction(const ContactPoint& c) const;        // r5 of a sticking point
+  void projectOnSegments(const InterfaceSystem& system, const Eigen::Matrix2Xd& x,
+                         ContactPoint& c) const;
+  void smoothNormal(const InterfaceSystem& system, const Eigen::Matrix2Xd& x,
+                    ContactPoint& c) const;
+  std::vector<double> pairPenaltyScales(const InterfaceSystem& system) const;
+  const PenaltyCoulombLaw& law(const ContactPoint& c) const { return laws_[c.pair]; }
   void switchState(ContactPoint& c, ContactState to);
-  ContactState touchState(const ContactPoint& c) const;
+  // A point's state change due at r = 0 (Coupler::solveTrial solves again); true if switched.
+  bool switchFree(ContactPoint& c);
+  bool switchActive(ContactPoint& c);
   std::string describe(const ContactPoint& c) const;
   void relativeMotion(ContactPoint& c, const Eigen::VectorXd& d) const;
-  void forceIncrements(ContactPoint& c) const;
-  void land(ContactPoint& c, double r);
+  void forceIncrements(ContactPoint& c) const {
+    law(c).forceIncrements(c, c.gap, residualStepFraction());
+  }
   void countStates();
 
   std::vector<ContactPairParameters> pair_parameters_;
+  std::vector<PenaltyCoulombLaw> laws_;  // per pair
   std::vector<RigidToolSurface> tools_;
   std::vector<Pair> pairs_;
   std::vector<ContactPoint> points_;
   double normal_factor_, tangential_factor_;
   bool set_up_ = false;
-  double last_r_ = 1;  // the last committed r_min
+  double last_r_min_ = 1;    // of the last committed increment
   bool correcting_ = false;  // between prepareCorrection and commitCorrection
   // The gap term is a correction like the participants' out-of-balance forces
   // (base/ResidualForceCorrection.hpp); in the equilibrium iteration it is applied in full.
-  double gapScale() const { return correcting_ ? 1.0 : correctionStepEstimate(last_r_); }
+  double residualStepFraction() const {
+    return correcting_ ? 1.0 : flexdie::residualStepFraction(last_r_min_);
+  }
   ContactStatistics statistics_;
 };
 

@@ -456,6 +456,11 @@ Summary DieModel::summary() const {
     volume += J * p.weight;
   }
   s["die_min_jacobian"] = min_j;
+  // Crushed locally (a stagnation corner): its strain increment per trial grows without bound,
+  // the likely cause of an r_min breakdown (docs/protocol.md, "Summary keys": diagnosis.*).
+  constexpr double kCrushedJacobian = 0.25;
+  if (min_j < kCrushedJacobian)
+    s["diagnosis.the die is crushed locally, its smallest det F < 0.25"] = min_j;
   s["die_indefinite_tangent"] = indefinite_tangent_ ? 1.0 : 0.0;
   s["die_mean_pressure"] = pressure / volume;
   s["die_volume_change"] = boundaryVolume() / boundary_volume0_ - 1;

@@ -52,20 +52,20 @@ using test::plateAnswer;
 std::vector<double> compress(DieModel& die, const std::vector<double>& strains, int* increments) {
   std::vector<double> forces;
   long k = 0;
-  double last_r = 1;
+  double last_r_min = 1;
   for (double strain : strains) {
     const double target = strain * kHeight;
     while (die.stroke() < target - 1e-12 && k < 5000) {
       IncrementLoad load;
       load.increment = ++k;
       load.stroke_increment = std::min(0.05, target - die.stroke());
-      load.residual_step_fraction = correctionStepEstimate(last_r);
+      load.residual_step_fraction = residualStepFraction(last_r_min);
       const CondensedSystem system = die.condense(load);
       const Recovery recovery = die.recover(plateAnswer(system, 1e6));
       double r = 1.0;
       for (const StepLimit& limit : recovery.limits) r = std::min(r, limit.value);
       die.commit(r);
-      last_r = r;
+      last_r_min = r;
     }
     forces.push_back(die.pistonForce());
   }

@@ -30,18 +30,18 @@ test::DieScene sceneA(int nr = 24, int nz = 19) {
 }
 
 void advance(DieModel& die, int increments, double stroke_increment, bool print = false) {
-  double last_r = 1;
+  double last_r_min = 1;
   for (int k = 0; k < increments; ++k) {
     IncrementLoad load;
     load.increment = k + 1;
     load.stroke_increment = stroke_increment;
-    load.residual_step_fraction = correctionStepEstimate(last_r);
+    load.residual_step_fraction = residualStepFraction(last_r_min);
     const CondensedSystem system = die.condense(load);
     const Recovery recovery = die.recover(plateAnswer(system, 1e3));
     double r = 1.0;
     for (const StepLimit& limit : recovery.limits) r = std::min(r, limit.value);
     const Summary s = die.commit(r);
-    last_r = r;
+    last_r_min = r;
     if (print)
       std::printf("increment %d r %.3f stroke %.4f force %.2f residual %.2e\n", k + 1, r,
                   s.at("stroke"), s.at("piston_force"), s.at("residual_norm"));

@@ -20,17 +20,17 @@ test::SheetScene contactScene(FollowerPressureControl control) {
 
 // A lone participant with interface DOFs: the coupler's answer without contact is x = S^-1 g.
 void advanceAlone(SheetModel& model, const IncrementLoad& trial, int increments) {
-  double last_r = 1;
+  double last_r_min = 1;
   for (int k = 0; k < increments; ++k) {
     IncrementLoad load = trial;
     load.increment = model.committedIncrements() + 1;
-    load.residual_step_fraction = correctionStepEstimate(last_r);
+    load.residual_step_fraction = residualStepFraction(last_r_min);
     const CondensedSystem cs = model.condense(load);
     const Recovery rec = model.recover(cs.S.fullPivLu().solve(cs.g));
     double r = 1;
     for (const StepLimit& l : rec.limits) r = std::min(r, l.value);
     model.commit(r);
-    last_r = r;
+    last_r_min = r;
   }
 }
 

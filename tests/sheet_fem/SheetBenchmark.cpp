@@ -15,17 +15,17 @@ void BM_BulgeIncrement(benchmark::State& state) {
   trial.control_increment = 0.2;
   test::driveLone(model, trial, "h", {10.0});
   long k = model.committedIncrements();
-  double last_r = 1;
+  double last_r_min = 1;
   for (auto _ : state) {
     IncrementLoad load = trial;
     load.increment = ++k;
-    load.residual_step_fraction = correctionStepEstimate(last_r);
+    load.residual_step_fraction = residualStepFraction(last_r_min);
     model.condense(load);
     const Recovery rec = model.recover(Eigen::VectorXd());
     double r = 1;
     for (const StepLimit& l : rec.limits) r = std::min(r, l.value);
     benchmark::DoNotOptimize(model.commit(r));
-    last_r = r;
+    last_r_min = r;
   }
 }
 BENCHMARK(BM_BulgeIncrement)->Arg(33)->Arg(132)->Unit(benchmark::kMicrosecond);

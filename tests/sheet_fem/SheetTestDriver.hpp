@@ -80,12 +80,12 @@ inline DriverRun driveLone(SheetModel& model, const IncrementLoad& trial,
   current["h"] = model.poleRise();
   current["pressure"] = model.pressure();
   size_t next = 0;
-  double last_r = 1;  // the last committed r_min: the residual-force correction's step fraction
+  double last_r_min = 1;  // the last committed r_min: the residual-force correction's step fraction
   while (next < targets.size()) {
     if (run.increments >= max_increments) throw std::runtime_error("driver: too many increments");
     IncrementLoad load = trial;
     load.increment = run.increments + 1;
-    load.residual_step_fraction = correctionStepEstimate(last_r);
+    load.residual_step_fraction = residualStepFraction(last_r_min);
     const CondensedSystem cs = model.condense(load);
     if (cs.S.rows() != 0) throw std::runtime_error("driver: expects n = 0");
     const Recovery rec = model.recover(Eigen::VectorXd());
@@ -99,7 +99,7 @@ inline DriverRun driveLone(SheetModel& model, const IncrementLoad& trial,
     bool landed = false;
     if (r_out <= r) r = r_out, kind = "r_out", landed = true;
     current = model.commit(r);
-    last_r = r;
+    last_r_min = r;
     run.history.push_back(current);
     run.limiting_kinds.push_back(kind);
     ++run.increments;
