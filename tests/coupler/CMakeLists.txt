@@ -1,6 +1,7 @@
-add_executable(test_coupler InterfaceSystemTest.cpp LocalParticipantTest.cpp
+add_executable(test_coupler InterfaceSystemTest.cpp LinearTieTest.cpp LocalParticipantTest.cpp
                             NodeToSegmentContactTest.cpp OutOfBalanceMonitorTest.cpp
-                            ProcessLauncherTest.cpp RMinimumControlTest.cpp)
+                            PenaltyCoulombLawTest.cpp ProcessLauncherTest.cpp
+                            RigidToolSurfaceTest.cpp RMinimumControlTest.cpp)
 target_compile_definitions(test_coupler PRIVATE FLEXDIE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(test_coupler PRIVATE flexdie_coupler flexdie_fixtures GTest::gtest_main)
 gtest_discover_tests(test_coupler PROPERTIES LABELS unit)
