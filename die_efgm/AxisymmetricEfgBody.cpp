@@ -63,12 +63,10 @@ std::string pointName(int q, const MaterialPoint& p) {
 AxisymmetricEfgBody::AxisymmetricEfgBody(const RectangleDomain& domain, int nodes_radial,
                                          int nodes_axial, const MeshfreeParameters& meshfree,
                                          const CloudPerturbation& perturbation,
-                                         const DieMaterial& material, Kinematics kinematics)
-    : kinematics_(kinematics), meshfree_(meshfree) {
-  if (material.hypoelastic.has_value() == material.mooney_rivlin.has_value())
-    throw UserError("die needs exactly one material: hypoelastic or mooney_rivlin");
-  if (material.hypoelastic) hypoelastic_.emplace(*material.hypoelastic);
-  if (material.mooney_rivlin) mooney_rivlin_.emplace(*material.mooney_rivlin);
+                                         std::unique_ptr<const DieMaterialLaw> material,
+                                         Kinematics kinematics)
+    : kinematics_(kinematics), meshfree_(meshfree), material_(std::move(material)) {
+  FLEXDIE_ASSERT(material_, "die body without a material law");
   cloud_ = std::make_unique<NodeCloud>(domain, nodes_radial, nodes_axial, meshfree.dilation,
                                        perturbation);
   shapes_ = std::make_unique<MlsShapeFunctions>(*cloud_, meshfree);
@@ -118,8 +116,7 @@ AxisymmetricEfgBody::~AxisymmetricEfgBody() = default;
 // The P-wave modulus M = K + 4 G / 3: the stiffness of the die against confined compression,
 // the largest of its moduli (for nu -> 0.5 it is the bulk modulus, not E).
 double AxisymmetricEfgBody::stiffnessScale() const {
-  if (hypoelastic_) return hypoelastic_->lameLambda() + 2.0 * hypoelastic_->shearModulus();
-  return mooney_rivlin_->bulkModulus() + 4.0 / 3.0 * mooney_rivlin_->shearModulus();
+  return material_->pWaveModulus();
 }
 
 void AxisymmetricEfgBody::buildCells() {
@@ -315,10 +312,9 @@ double AxisymmetricEfgBody::cellJacobian(const Cell& cell) const {
 
 Eigen::Matrix4d AxisymmetricEfgBody::materialTangent(const MaterialPoint& p,
                                                      double cell_jacobian) const {
-  if (hypoelastic_) return hypoelastic_->tangent(p.sigma);
   Eigen::Matrix3d F = p.F;
   if (meshfree_.volumetric_projection) F *= std::cbrt(cell_jacobian / F.determinant());
-  return mooney_rivlin_->tangent(F);
+  return material_->spatialTangent(p.sigma, F);
 }
 
 void AxisymmetricEfgBody::scatterAdd(const std::vector<int>& dofs, const Eigen::MatrixXd& block,
@@ -378,8 +374,8 @@ void AxisymmetricEfgBody::addGeometricStiffness(const Cell& cell, int q, const P
 // shear modulus alone would let a compressive pressure well above G (the geometric stiffness
 // -|p| grad du : grad du^T of a nodal-spacing rotation mode) turn the tangent indefinite.
 double AxisymmetricEfgBody::stabilizationModulus(const MaterialPoint& p) const {
-  const double G = hypoelastic_ ? hypoelastic_->shearModulus() : mooney_rivlin_->shearModulus();
-  return meshfree_.nodal_stabilization * (G + std::abs(p.sigma.trace()) / 3.0);
+  return meshfree_.nodal_stabilization *
+         (material_->shearModulus() + std::abs(p.sigma.trace()) / 3.0);
 }
 
 // Sub-cell stabilization of nodal integration (after Puso, Chen, Zywicz & Elmer 2008):
@@ -596,13 +592,9 @@ void AxisymmetricEfgBody::advanceCell(const Cell& cell, const Eigen::VectorXd& d
     p.equivalent_strain =
         points_[index].equivalent_strain + std::sqrt(2.0 / 3.0 * dev.squaredNorm());
     p.F = Fnew[q];
-    if (hypoelastic_) {
-      p.sigma = hypoelastic_->update(points_[index].sigma, e, dspin[q]);
-    } else {
-      Eigen::Matrix3d F = Fnew[q];
-      if (meshfree_.volumetric_projection) F *= std::cbrt(cell_jacobian / F.determinant());
-      p.sigma = mooney_rivlin_->cauchyStress(F);
-    }
+    Eigen::Matrix3d F = Fnew[q];
+    if (meshfree_.volumetric_projection) F *= std::cbrt(cell_jacobian / F.determinant());
+    p.sigma = material_->updatedStress(points_[index].sigma, e, dspin[q], F);
   }
   if (cell_mean && voigt::largestPrincipal(mean) > measure.largest) {
     measure.largest = voigt::largestPrincipal(mean);

@@ -4,9 +4,9 @@
 // integrated over the current configuration of the material points q (background-cell Gauss
 // points carried by the motion), with B the axisymmetric strain operator (rows rr, zz, tt, rz):
 //   eps_rr = d u_r/dr, eps_zz = d u_z/dz, eps_tt = u_r / r, gamma_rz = d u_r/dz + d u_z/dr,
-// C the material rate tangent (HypoelasticJaumann or MooneyRivlin), Sigma the current Cauchy
-// stress (geometric stiffness, including sigma_tt u_r^2 / r^2), and the alpha term the penalty
-// form of the essential conditions (eq. 17).
+// C the material rate tangent (a DieMaterialLaw: HypoelasticJaumann or MooneyRivlin), Sigma the
+// current Cauchy stress (geometric stiffness, including sigma_tt u_r^2 / r^2), and the alpha term
+// the penalty form of the essential conditions (eq. 17).
 //
 // Kernels are Lagrangian: the MLS shape functions and their reference gradients are computed
 // once at the material points' reference positions X; current gradients follow from the
@@ -28,27 +28,19 @@
 #include <Eigen/Dense>
 #include <Eigen/Sparse>
 #include <memory>
-#include <optional>
 #include <string>
 #include <vector>
 
 #include "base/DieParameters.hpp"
 #include "die_efgm/BackgroundCellQuadrature.hpp"
-#include "die_efgm/HypoelasticJaumann.hpp"
+#include "die_efgm/DieMaterialLaw.hpp"
 #include "die_efgm/MlsShapeFunctions.hpp"
-#include "die_efgm/MooneyRivlin.hpp"
 #include "die_efgm/NodeCloud.hpp"
 #include "die_efgm/StabilizedNodalQuadrature.hpp"
 
 namespace flexdie {
 
 enum class Kinematics { Axisymmetric, PlaneStrain };
-
-// Exactly one of the two.
-struct DieMaterial {
-  std::optional<HypoelasticMaterial> hypoelastic;
-  std::optional<MooneyRivlinMaterial> mooney_rivlin;
-};
 
 // A material point (Gauss point) with its state.
 struct MaterialPoint {
@@ -84,7 +76,7 @@ class AxisymmetricEfgBody {
  public:
   AxisymmetricEfgBody(const RectangleDomain& domain, int nodes_radial, int nodes_axial,
                       const MeshfreeParameters& meshfree, const CloudPerturbation& perturbation,
-                      const DieMaterial& material,
+                      std::unique_ptr<const DieMaterialLaw> material,
                       Kinematics kinematics = Kinematics::Axisymmetric);
   ~AxisymmetricEfgBody();
 
@@ -190,8 +182,7 @@ class AxisymmetricEfgBody {
   MeshfreeParameters meshfree_;
   std::unique_ptr<NodeCloud> cloud_;
   std::unique_ptr<MlsShapeFunctions> shapes_;
-  std::optional<HypoelasticJaumann> hypoelastic_;
-  std::optional<MooneyRivlin> mooney_rivlin_;
+  std::unique_ptr<const DieMaterialLaw> material_;
   std::vector<MaterialPoint> points_;
   std::vector<Cell> cells_;
   // Per point (nodal integration): sum_s w_s D_s^T D_s of its sub-cells.

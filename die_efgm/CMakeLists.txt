@@ -5,6 +5,7 @@ add_library(flexdie_die_efgm
   BackgroundCellQuadrature.cpp
   StabilizedNodalQuadrature.cpp
   CellGridNeighbourSearch.cpp
+  DieMaterialFactory.cpp
   DieModel.cpp
   HypoelasticJaumann.cpp
   MlsShapeFunctions.cpp

@@ -11,17 +11,11 @@
 
 #include "base/Error.hpp"
 #include "die_efgm/AxisymmetricVoigt.hpp"
+#include "die_efgm/DieMaterialFactory.hpp"
 
 namespace flexdie {
 
 namespace {
-
-DieMaterial materialOf(const DieParameters& die) {
-  DieMaterial m;
-  m.hypoelastic = die.hypoelastic;
-  m.mooney_rivlin = die.mooney_rivlin;
-  return m;
-}
 
 const DieParameters& checked(const DieParameters& die) {
   if (!(die.radius > 0) || !(die.height > 0)) throw UserError("die radius and height must be > 0");
@@ -46,9 +40,9 @@ double polygonVolume(const std::vector<Eigen::Vector2d>& ring) {
 DieModel::DieModel(const DieParameters& die, const SceneParameters& scene)
     : parameters_(checked(die)), write_vtk_(scene.output.vtk) {
   const RectangleDomain domain{0.0, parameters_.radius, 0.0, parameters_.height};
-  body_ = std::make_unique<AxisymmetricEfgBody>(domain, parameters_.nodes_radial,
-                                                parameters_.nodes_axial, parameters_.meshfree,
-                                                parameters_.perturbation, materialOf(parameters_));
+  body_ = std::make_unique<AxisymmetricEfgBody>(
+      domain, parameters_.nodes_radial, parameters_.nodes_axial, parameters_.meshfree,
+      parameters_.perturbation, makeDieMaterialLaw(parameters_));
   const double factor = parameters_.boundary_penalty_factor;
   if (parameters_.symmetry_axis) axis_ = body_->addPenalty(DomainSide::Inner, 0, factor);
   if (parameters_.container_wall) wall_ = body_->addPenalty(DomainSide::Outer, 0, factor);

@@ -39,4 +39,16 @@ Eigen::Matrix4d HypoelasticJaumann::tangent(const Eigen::Matrix3d& sigma) const 
   return elasticTangent() - voigt::stressCorrection(sigma);
 }
 
+Eigen::Matrix3d HypoelasticJaumann::updatedStress(const Eigen::Matrix3d& sigma,
+                                                  const Eigen::Matrix3d& strain_increment,
+                                                  const Eigen::Matrix3d& spin_increment,
+                                                  const Eigen::Matrix3d&) const {
+  return update(sigma, strain_increment, spin_increment);
+}
+
+Eigen::Matrix4d HypoelasticJaumann::spatialTangent(const Eigen::Matrix3d& sigma,
+                                                   const Eigen::Matrix3d&) const {
+  return tangent(sigma);
+}
+
 }  // namespace flexdie

@@ -7,21 +7,24 @@
 // For a rigid rotation dL is exactly skew (a Cayley transform), so no strain arises and Q is
 // exactly the rotation increment. The tangent of the rate form is the paper's D~ - F (eq. 17):
 // C = D - F(sigma), F = the Jaumann-to-Truesdell stress correction.
+// As a DieMaterialLaw: updatedStress is update() (F unused), spatialTangent is tangent(sigma).
 // Pure functions of their arguments.
 #pragma once
 
 #include <Eigen/Dense>
 
 #include "base/DieParameters.hpp"
+#include "die_efgm/DieMaterialLaw.hpp"
 
 namespace flexdie {
 
-class HypoelasticJaumann {
+class HypoelasticJaumann final : public DieMaterialLaw {
  public:
   explicit HypoelasticJaumann(const HypoelasticMaterial& material);
 
   double lameLambda() const { return lambda_; }
-  double shearModulus() const { return mu_; }
+  double shearModulus() const override { return mu_; }
+  double pWaveModulus() const override { return lambda_ + 2.0 * mu_; }
   // D : eps = lambda tr(eps) I + 2 mu eps.
   Eigen::Matrix3d elasticResponse(const Eigen::Matrix3d& strain) const;
   Eigen::Matrix3d update(const Eigen::Matrix3d& sigma, const Eigen::Matrix3d& strain_increment,
@@ -30,6 +33,13 @@ class HypoelasticJaumann {
   Eigen::Matrix4d tangent(const Eigen::Matrix3d& sigma) const;
   // D alone.
   Eigen::Matrix4d elasticTangent() const;
+
+  Eigen::Matrix3d updatedStress(const Eigen::Matrix3d& sigma,
+                                const Eigen::Matrix3d& strain_increment,
+                                const Eigen::Matrix3d& spin_increment,
+                                const Eigen::Matrix3d& F) const override;
+  Eigen::Matrix4d spatialTangent(const Eigen::Matrix3d& sigma,
+                                 const Eigen::Matrix3d& F) const override;
 
  private:
   double lambda_ = 0;

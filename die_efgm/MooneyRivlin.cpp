@@ -63,4 +63,15 @@ Eigen::Matrix4d MooneyRivlin::tangent(const Eigen::Matrix3d& F) const {
   return (C - voigt::stressCorrection(tau)) / J;
 }
 
+Eigen::Matrix3d MooneyRivlin::updatedStress(const Eigen::Matrix3d&, const Eigen::Matrix3d&,
+                                            const Eigen::Matrix3d&,
+                                            const Eigen::Matrix3d& F) const {
+  return cauchyStress(F);
+}
+
+Eigen::Matrix4d MooneyRivlin::spatialTangent(const Eigen::Matrix3d&,
+                                             const Eigen::Matrix3d& F) const {
+  return tangent(F);
+}
+
 }  // namespace flexdie

@@ -13,16 +13,19 @@
 // The spatial tangent (the Truesdell-rate modulus c/J used in the updated Lagrangian stiffness)
 // is computed by perturbing F (Miehe 1996): dF = eps/2 (e_k e_l^T + e_l e_k^T) F gives the
 // Jaumann-rate modulus of tau, from which the stress correction F(tau) is removed.
+// As a DieMaterialLaw: updatedStress is cauchyStress(F), spatialTangent is tangent(F) (the
+// committed stress and the increments unused).
 // Pure functions of their arguments.
 #pragma once
 
 #include <Eigen/Dense>
 
 #include "base/DieParameters.hpp"
+#include "die_efgm/DieMaterialLaw.hpp"
 
 namespace flexdie {
 
-class MooneyRivlin {
+class MooneyRivlin final : public DieMaterialLaw {
  public:
   explicit MooneyRivlin(const MooneyRivlinMaterial& material);
 
@@ -31,11 +34,20 @@ class MooneyRivlin {
   // c / J in axisymmetric Voigt notation (rates: sigma^Truesdell = C : d).
   Eigen::Matrix4d tangent(const Eigen::Matrix3d& F) const;
   // Small-strain moduli: G = 2 (C10 + C01), E = 9 kappa G / (3 kappa + G).
-  double shearModulus() const { return 2.0 * (c10_ + c01_); }
+  double shearModulus() const override { return 2.0 * (c10_ + c01_); }
   double youngsModulus() const;
   double bulkModulus() const { return kappa_; }
   // J U'(J): the volumetric Kirchhoff stress is this times I.
   double volumetricKirchhoff(double J) const;
+  // K + 4G/3.
+  double pWaveModulus() const override { return kappa_ + 4.0 / 3.0 * shearModulus(); }
+
+  Eigen::Matrix3d updatedStress(const Eigen::Matrix3d& sigma,
+                                const Eigen::Matrix3d& strain_increment,
+                                const Eigen::Matrix3d& spin_increment,
+                                const Eigen::Matrix3d& F) const override;
+  Eigen::Matrix4d spatialTangent(const Eigen::Matrix3d& sigma,
+                                 const Eigen::Matrix3d& F) const override;
 
  private:
   double c10_ = 0, c01_ = 0, kappa_ = 0;

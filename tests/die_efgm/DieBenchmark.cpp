@@ -10,6 +10,7 @@
 #include "base/SparseSolver.hpp"
 #include "die_efgm/BackgroundCellQuadrature.hpp"
 #include "die_efgm/DieModel.hpp"
+#include "die_efgm/HypoelasticJaumann.hpp"
 #include "protocol/DieBlock.hpp"
 #include "protocol/SceneLoader.hpp"
 #include "tests/die_efgm/DieTestScenes.hpp"
@@ -55,10 +56,8 @@ struct Fixture {
     Gm = body.displacementMap(top);
     GmT = Eigen::MatrixXd(Gm.transpose());
   }
-  static DieMaterial material() {
-    DieMaterial m;
-    m.hypoelastic = HypoelasticMaterial{10.0, 0.49};
-    return m;
+  static std::unique_ptr<const DieMaterialLaw> material() {
+    return std::make_unique<HypoelasticJaumann>(HypoelasticMaterial{10.0, 0.49});
   }
   AxisymmetricEfgBody body;
   Eigen::SparseMatrix<double> Gm;
@@ -129,8 +128,7 @@ void WholeIncrement(benchmark::State& state) {
 // run's die takes more per increment (two equilibrium corrections on some; run.json phases).
 struct SceneADie {
   static constexpr const char* kScene = FLEXDIE_SOURCE_DIR "/cases/al1060_elastic_die.textproto";
-  SceneADie()
-      : die(readDieBlock(kScene, "die"), loadScene(kScene)) {
+  SceneADie() : die(readDieBlock(kScene, "die"), loadScene(kScene)) {
     for (int k = 0; k < 40; ++k) step(0.05);
   }
   void step(double stroke) {

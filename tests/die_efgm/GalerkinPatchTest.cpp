@@ -18,6 +18,7 @@
 
 #include "base/SparseSolver.hpp"
 #include "die_efgm/AxisymmetricEfgBody.hpp"
+#include "die_efgm/HypoelasticJaumann.hpp"
 
 namespace flexdie {
 namespace {
@@ -32,16 +33,15 @@ PatchResult patch(double perturbation, int order) {
   CloudPerturbation cp;
   cp.fraction = perturbation;
   cp.seed = 3;
-  DieMaterial m;
-  m.hypoelastic = HypoelasticMaterial{10.0, 0.3};
-  AxisymmetricEfgBody body(RectangleDomain{0, 10, 0, 10}, 11, 11, mp, cp, m);
+  const HypoelasticMaterial m{10.0, 0.3};
+  AxisymmetricEfgBody body(RectangleDomain{0, 10, 0, 10}, 11, 11, mp, cp,
+                           std::make_unique<HypoelasticJaumann>(m));
   body.addPenalty(DomainSide::Inner, 0, 1e4);
   body.addPenalty(DomainSide::Bottom, 1, 1e4);
   const double eps = 1e-4;
-  const double s =
-      HypoelasticJaumann(*m.hypoelastic).elasticResponse(eps * Eigen::Matrix3d::Identity())(0, 0);
-  const Eigen::VectorXd f = body.sideTraction(DomainSide::Outer, {s, 0.0}) +
-                            body.sideTraction(DomainSide::Top, {0.0, s});
+  const double s = HypoelasticJaumann(m).elasticResponse(eps * Eigen::Matrix3d::Identity())(0, 0);
+  const Eigen::VectorXd f =
+      body.sideTraction(DomainSide::Outer, {s, 0.0}) + body.sideTraction(DomainSide::Top, {0.0, s});
   SparseSolver solver;
   solver.factorize(body.assembleTangent(1), Symmetry::SymmetricPositiveDefinite, "patch");
   body.commitIncrement(solver.solve(f), 1);
@@ -67,9 +67,10 @@ TEST(GalerkinPatch, ConstantStressToQuadratureAccuracy) {
   for (double perturbation : {0.0, 0.3}) {
     for (int order : {2, 3, 6}) {
       const PatchResult r = patch(perturbation, order);
-      std::printf("[ measured ] Galerkin patch, perturbation %.1f, Gauss %d x %d: displacement "
-                  "%.2e, stress max %.2e, median %.2e\n",
-                  perturbation, order, order, r.displacement, r.stress_max, r.stress_median);
+      std::printf(
+          "[ measured ] Galerkin patch, perturbation %.1f, Gauss %d x %d: displacement "
+          "%.2e, stress max %.2e, median %.2e\n",
+          perturbation, order, order, r.displacement, r.stress_max, r.stress_median);
       if (perturbation == 0.0 && order == 3) {
         EXPECT_LT(r.displacement, 1e-3);
         EXPECT_LT(r.stress_max, 0.01);

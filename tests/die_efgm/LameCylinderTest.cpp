@@ -17,6 +17,7 @@
 
 #include "base/SparseSolver.hpp"
 #include "die_efgm/AxisymmetricEfgBody.hpp"
+#include "die_efgm/HypoelasticJaumann.hpp"
 
 namespace flexdie {
 namespace {
@@ -37,13 +38,11 @@ LameResult solveLame(double nu, int nodes_radial, double perturbation, bool proj
   mp.gauss_order = order;
   mp.cell_intervals = intervals;
   mp.integration = integration;
-  DieMaterial material;
-  material.hypoelastic = HypoelasticMaterial{E, nu};
   CloudPerturbation cp;
   cp.fraction = perturbation;
   cp.seed = 11;
   AxisymmetricEfgBody body(RectangleDomain{a, b, 0.0, length}, nodes_radial, nodes_axial, mp, cp,
-                           material);
+                           std::make_unique<HypoelasticJaumann>(HypoelasticMaterial{E, nu}));
   body.addPenalty(DomainSide::Bottom, 1, 1e4);
   body.addPenalty(DomainSide::Top, 1, 1e4);
   const Eigen::SparseMatrix<double>& K = body.assembleTangent(1);

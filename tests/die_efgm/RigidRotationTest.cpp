@@ -15,6 +15,8 @@
 #include <numbers>
 
 #include "die_efgm/AxisymmetricEfgBody.hpp"
+#include "die_efgm/HypoelasticJaumann.hpp"
+#include "die_efgm/MooneyRivlin.hpp"
 
 #include <Eigen/Geometry>
 
@@ -31,13 +33,13 @@ struct RotationResult {
   double deformation = 0;  // max |F - R|
 };
 
-RotationResult rotate(const DieMaterial& material, double perturbation,
+RotationResult rotate(std::unique_ptr<const DieMaterialLaw> material, double perturbation,
                       const Eigen::Matrix3d& sigma0) {
   MeshfreeParameters mp;
   CloudPerturbation cp;
   cp.fraction = perturbation;
   cp.seed = 5;
-  AxisymmetricEfgBody body(RectangleDomain{0.0, 10.0, 0.0, 8.0}, 8, 7, mp, cp, material,
+  AxisymmetricEfgBody body(RectangleDomain{0.0, 10.0, 0.0, 8.0}, 8, 7, mp, cp, std::move(material),
                            Kinematics::PlaneStrain);
   for (MaterialPoint& p : body.mutablePoints()) p.sigma = sigma0;
   const Eigen::Vector2d centre(5.0, 4.0);
@@ -61,16 +63,18 @@ RotationResult rotate(const DieMaterial& material, double perturbation,
 }
 
 TEST(RigidRotation, NoStressFromRotation) {
-  DieMaterial hypo, mr;
-  hypo.hypoelastic = HypoelasticMaterial{10.0, 0.49};
-  mr.mooney_rivlin = MooneyRivlinMaterial{4.0, 1.0, 2000.0};
   for (double perturbation : {0.0, 0.3}) {
-    for (const DieMaterial* m : {&hypo, &mr}) {
-      const RotationResult r = rotate(*m, perturbation, Eigen::Matrix3d::Zero());
+    for (const bool hypoelastic : {true, false}) {
+      std::unique_ptr<const DieMaterialLaw> law;
+      if (hypoelastic)
+        law = std::make_unique<HypoelasticJaumann>(HypoelasticMaterial{10.0, 0.49});
+      else
+        law = std::make_unique<MooneyRivlin>(MooneyRivlinMaterial{4.0, 1.0, 2000.0});
+      const RotationResult r = rotate(std::move(law), perturbation, Eigen::Matrix3d::Zero());
       std::printf(
           "[ measured ] rotation 90 deg / 100 increments, %s, perturbation %.1f: "
           "max |sigma| %.2e MPa, max |F - R| %.2e\n",
-          m->hypoelastic ? "hypoelastic" : "Mooney-Rivlin", perturbation, r.stress, r.deformation);
+          hypoelastic ? "hypoelastic" : "Mooney-Rivlin", perturbation, r.stress, r.deformation);
       EXPECT_LT(r.stress, 1e-10 * 10.0);
       EXPECT_LT(r.deformation, 1e-12);
     }
@@ -78,11 +82,10 @@ TEST(RigidRotation, NoStressFromRotation) {
 }
 
 TEST(RigidRotation, PrestressRotatesWithTheBody) {
-  DieMaterial hypo;
-  hypo.hypoelastic = HypoelasticMaterial{10.0, 0.49};
   Eigen::Matrix3d sigma0;
   sigma0 << -2.0, 0.5, 0, 0.5, 1.0, 0, 0, 0, -0.3;
-  const RotationResult r = rotate(hypo, 0.3, sigma0);
+  const RotationResult r =
+      rotate(std::make_unique<HypoelasticJaumann>(HypoelasticMaterial{10.0, 0.49}), 0.3, sigma0);
   std::printf("[ measured ] pre-stressed rotation: max |sigma - R sigma0 R^T| %.2e MPa\n",
               r.stress);
   EXPECT_LT(r.stress, 1e-10 * sigma0.norm());

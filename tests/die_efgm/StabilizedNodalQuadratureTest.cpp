@@ -24,6 +24,7 @@
 
 #include "base/GaussLegendreRule.hpp"
 #include "die_efgm/AxisymmetricEfgBody.hpp"
+#include "die_efgm/MooneyRivlin.hpp"
 #include "die_efgm/StabilizedNodalQuadrature.hpp"
 
 namespace flexdie {
@@ -140,10 +141,8 @@ int zeroEnergyModes(DieIntegration integration, int order) {
   MeshfreeParameters mp;
   mp.integration = integration;
   mp.gauss_order = order;
-  DieMaterial material;
-  material.mooney_rivlin = MooneyRivlinMaterial{1.0, 0.0, 50.0};
   AxisymmetricEfgBody body(RectangleDomain{0.0, 5.0, 0.0, 4.0}, 6, 5, mp, CloudPerturbation{},
-                           material);
+                           std::make_unique<MooneyRivlin>(MooneyRivlinMaterial{1.0, 0.0, 50.0}));
   const Eigen::MatrixXd K(body.assembleTangent(0));
   const Eigen::VectorXd lambda = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(K).eigenvalues();
   int zero = 0;
@@ -180,10 +179,8 @@ TEST(StabilizedNodalQuadrature, SubcellDifferencesVanishForLinearFields) {
 TEST(StabilizedNodalQuadrature, TangentIsTheDerivativeOfTheInternalForce) {
   MeshfreeParameters mp;
   mp.integration = DieIntegration::StabilizedNodal;
-  DieMaterial material;
-  material.mooney_rivlin = MooneyRivlinMaterial{1.0, 0.2, 60.0};
-  AxisymmetricEfgBody body(RectangleDomain{0.0, 5.0, 0.0, 4.0}, 7, 6, mp,
-                           CloudPerturbation{0.2, 3}, material);
+  AxisymmetricEfgBody body(RectangleDomain{0.0, 5.0, 0.0, 4.0}, 7, 6, mp, CloudPerturbation{0.2, 3},
+                           std::make_unique<MooneyRivlin>(MooneyRivlinMaterial{1.0, 0.2, 60.0}));
   // A deformed, stressed state: a non-uniform compression, in ten increments.
   Eigen::VectorXd u(body.dofCount());
   for (int node = 0; node < body.cloud().size(); ++node) {
