@@ -43,7 +43,7 @@ struct MeshfreeParameters {
   // domain of the volumetric strain is one cell).
   int cell_intervals = 1;
   // Nodal integration only: the stabilization of the smoothed gradients against the
-  // nodal-spacing modes, alpha in c = alpha (G + |p|) (AxisymmetricEfgBody::stabilizationModulus),
+  // nodal-spacing modes, alpha in c = alpha (G + |p|) (NodalStabilization::modulus),
   // [0, 10]. Background cells ignore it, as nodal integration ignores cell_intervals and
   // DieParameters::strain_increment_cell_mean (each point is its own cell).
   double nodal_stabilization = 1.0;

@@ -1,16 +1,21 @@
 # flexdie_die_efgm: the flexible-die solver library (axisymmetric element-free Galerkin).
 # Depends on flexdie_base only; main.cpp (flexdie-die) adds the protocol.
 add_library(flexdie_die_efgm
-  AxisymmetricEfgBody.cpp
   BackgroundCellQuadrature.cpp
   StabilizedNodalQuadrature.cpp
   CellGridNeighbourSearch.cpp
+  EfgSolidBody.cpp
+  FixedPatternAssembler.cpp
   DieMaterialFactory.cpp
   DieModel.cpp
   HypoelasticJaumann.cpp
   MlsShapeFunctions.cpp
   MooneyRivlin.cpp
+  NodalStabilization.cpp
   NodeCloud.cpp
+  PenaltyConstraints.cpp
+  ProjectionCell.cpp
+  UpdatedLagrangianWeakForm.cpp
 )
 target_link_libraries(flexdie_die_efgm PUBLIC flexdie_base)
 

@@ -40,7 +40,7 @@ double polygonVolume(const std::vector<Eigen::Vector2d>& ring) {
 DieModel::DieModel(const DieParameters& die, const SceneParameters& scene)
     : parameters_(checked(die)), write_vtk_(scene.output.vtk) {
   const RectangleDomain domain{0.0, parameters_.radius, 0.0, parameters_.height};
-  body_ = std::make_unique<AxisymmetricEfgBody>(
+  body_ = std::make_unique<EfgSolidBody>(
       domain, parameters_.nodes_radial, parameters_.nodes_axial, parameters_.meshfree,
       parameters_.perturbation, makeDieMaterialLaw(parameters_));
   const double factor = parameters_.boundary_penalty_factor;
@@ -459,7 +459,7 @@ Summary DieModel::summary() const {
 // <folder>/die_<tag>.csv and die_<tag>.vtp (ParaView): per node its reference and current
 // position, physical displacement, the stress and equivalent strain of its nearest integration
 // point (with nodal integration: its own point's strain and the recovered stress,
-// AxisymmetricEfgBody::recoveredStress).
+// EfgSolidBody::recoveredStress).
 void DieModel::writeOutput(const OutputRequest& request) {
   const std::string path = request.folder + "/die_" + request.tag + ".csv";
   std::ofstream out(path);

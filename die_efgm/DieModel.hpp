@@ -1,5 +1,5 @@
 // The flexible die as a coupled participant (base/CoupledParticipant.hpp): an axisymmetric
-// element-free Galerkin rubber cylinder r in [0, radius], z in [0, height] (AxisymmetricEfgBody)
+// element-free Galerkin rubber cylinder r in [0, radius], z in [0, height] (EfgSolidBody)
 // with penalty essential conditions (paper eq. 17, alpha term): symmetry axis u_r = 0, container
 // wall u_r = 0 at r = radius (frictionless), piston u_z = stroke at z = 0 (frictionless).
 //
@@ -34,7 +34,7 @@
 #include "base/DieParameters.hpp"
 #include "base/SceneParameters.hpp"
 #include "base/SparseSolver.hpp"
-#include "die_efgm/AxisymmetricEfgBody.hpp"
+#include "die_efgm/EfgSolidBody.hpp"
 
 namespace flexdie {
 
@@ -63,7 +63,7 @@ class DieModel final : public CoupledParticipant {
   void writeOutput(const OutputRequest& request) override;
 
   // Inspection (tests, benchmarks, diagnostics).
-  const AxisymmetricEfgBody& body() const { return *body_; }
+  const EfgSolidBody& body() const { return *body_; }
   double stroke() const { return stroke_; }
   double pistonForce() const;
   double boundaryVolume() const;  // enclosed by the deformed boundary [mm^3]
@@ -92,7 +92,7 @@ class DieModel final : public CoupledParticipant {
 
   DieParameters parameters_;
   bool write_vtk_ = false;  // scene output { vtk: true }
-  std::unique_ptr<AxisymmetricEfgBody> body_;
+  std::unique_ptr<EfgSolidBody> body_;
   int axis_ = -1, wall_ = -1, piston_ = -1;  // penalty ids
   // Interface points: the top-face nodes (the first top_points_), then the wall-face nodes less
   // than wall_surface_depth below the top corner, from the top down.
@@ -148,7 +148,7 @@ class DieModel final : public CoupledParticipant {
   double last_strain_increment_ = 0;
   // The state before the last applyCorrection().
   struct Saved {
-    AxisymmetricEfgBody::State body;
+    EfgSolidBody::State body;
     Eigen::VectorXd lambda, contact_lambda, internal_force;
   };
   std::optional<Saved> before_correction_;

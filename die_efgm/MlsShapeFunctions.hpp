@@ -30,6 +30,13 @@ struct ShapeValues {
   Eigen::VectorXd dphi_dz;
 };
 
+// u^h = sum_I Phi_I u_I at the point of `s`, from the nodal parameters u (2 per node: u_r, u_z).
+inline Eigen::Vector2d approximate(const ShapeValues& s, const Eigen::VectorXd& u) {
+  Eigen::Vector2d value = Eigen::Vector2d::Zero();
+  for (size_t a = 0; a < s.nodes.size(); ++a) value += s.phi(a) * u.segment<2>(2 * s.nodes[a]);
+  return value;
+}
+
 // The spline weight w(s) of normalised distance s = |x - x_I| / rho_I in [0, 1], and dw/ds.
 double mlsWeight(MlsWeight weight, double s, double* derivative);
 

@@ -59,7 +59,7 @@ struct Fixture {
   static std::unique_ptr<const DieMaterialLaw> material() {
     return std::make_unique<HypoelasticJaumann>(HypoelasticMaterial{10.0, 0.49});
   }
-  AxisymmetricEfgBody body;
+  EfgSolidBody body;
   Eigen::SparseMatrix<double> Gm;
   Eigen::MatrixXd GmT;
 };

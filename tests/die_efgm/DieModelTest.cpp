@@ -376,7 +376,7 @@ TEST(DieModel, StrainIncrementLimit) {
 TEST(DieModel, CellMeanStrainIncrementIsNeverLargerThanThePointMaximum) {
   Recovery recovery;
   const auto die = dieWithFirstTrial(&recovery);
-  const AxisymmetricEfgBody& body = die->body();
+  const EfgSolidBody& body = die->body();
   const double a = 1e-3, b = -2e-3;
   Eigen::VectorXd homogeneous(body.dofCount());
   for (int n = 0; n < body.cloud().size(); ++n)

@@ -17,7 +17,7 @@
 #include <vector>
 
 #include "base/SparseSolver.hpp"
-#include "die_efgm/AxisymmetricEfgBody.hpp"
+#include "die_efgm/EfgSolidBody.hpp"
 #include "die_efgm/HypoelasticJaumann.hpp"
 
 namespace flexdie {
@@ -34,7 +34,7 @@ PatchResult patch(double perturbation, int order) {
   cp.fraction = perturbation;
   cp.seed = 3;
   const HypoelasticMaterial m{10.0, 0.3};
-  AxisymmetricEfgBody body(RectangleDomain{0, 10, 0, 10}, 11, 11, mp, cp,
+  EfgSolidBody body(RectangleDomain{0, 10, 0, 10}, 11, 11, mp, cp,
                            std::make_unique<HypoelasticJaumann>(m));
   body.addPenalty(DomainSide::Inner, 0, 1e4);
   body.addPenalty(DomainSide::Bottom, 1, 1e4);

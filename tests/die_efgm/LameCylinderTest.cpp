@@ -16,7 +16,7 @@
 #include <cstdio>
 
 #include "base/SparseSolver.hpp"
-#include "die_efgm/AxisymmetricEfgBody.hpp"
+#include "die_efgm/EfgSolidBody.hpp"
 #include "die_efgm/HypoelasticJaumann.hpp"
 
 namespace flexdie {
@@ -41,7 +41,7 @@ LameResult solveLame(double nu, int nodes_radial, double perturbation, bool proj
   CloudPerturbation cp;
   cp.fraction = perturbation;
   cp.seed = 11;
-  AxisymmetricEfgBody body(RectangleDomain{a, b, 0.0, length}, nodes_radial, nodes_axial, mp, cp,
+  EfgSolidBody body(RectangleDomain{a, b, 0.0, length}, nodes_radial, nodes_axial, mp, cp,
                            std::make_unique<HypoelasticJaumann>(HypoelasticMaterial{E, nu}));
   body.addPenalty(DomainSide::Bottom, 1, 1e4);
   body.addPenalty(DomainSide::Top, 1, 1e4);
@@ -110,7 +110,7 @@ TEST(LameCylinder, BoreDisplacementAndHoopStressWithoutLocking) {
 // Stabilized conforming nodal integration (one point per node, no projection needed: each
 // node's smoothing cell is its own volume). Asserted: the bore displacement within the same
 // bounds (1 %, 2 % at nu = 0.4999) for every nu, so it does not lock; and the hoop stress,
-// recovered (AxisymmetricEfgBody::recoveredStress) at the node halfway through the wall against
+// recovered (EfgSolidBody::recoveredStress) at the node halfway through the wall against
 // the closed form at the radius the recovery applies to, within 1 % for nu <= 0.49. Printed, not
 // asserted: the stress for nu >= 0.499, where the pressure of nodal integration drifts with the
 // bulk modulus (halfway 1.4 % at 0.499 and 14 % at 0.4999; at the bore node up to 41 %), a known

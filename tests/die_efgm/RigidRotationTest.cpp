@@ -14,7 +14,7 @@
 #include <cstdio>
 #include <numbers>
 
-#include "die_efgm/AxisymmetricEfgBody.hpp"
+#include "die_efgm/EfgSolidBody.hpp"
 #include "die_efgm/HypoelasticJaumann.hpp"
 #include "die_efgm/MooneyRivlin.hpp"
 
@@ -39,7 +39,7 @@ RotationResult rotate(std::unique_ptr<const DieMaterialLaw> material, double per
   CloudPerturbation cp;
   cp.fraction = perturbation;
   cp.seed = 5;
-  AxisymmetricEfgBody body(RectangleDomain{0.0, 10.0, 0.0, 8.0}, 8, 7, mp, cp, std::move(material),
+  EfgSolidBody body(RectangleDomain{0.0, 10.0, 0.0, 8.0}, 8, 7, mp, cp, std::move(material),
                            Kinematics::PlaneStrain);
   for (MaterialPoint& p : body.mutablePoints()) p.sigma = sigma0;
   const Eigen::Vector2d centre(5.0, 4.0);

@@ -23,7 +23,7 @@
 #include <numbers>
 
 #include "base/GaussLegendreRule.hpp"
-#include "die_efgm/AxisymmetricEfgBody.hpp"
+#include "die_efgm/EfgSolidBody.hpp"
 #include "die_efgm/MooneyRivlin.hpp"
 #include "die_efgm/StabilizedNodalQuadrature.hpp"
 
@@ -141,7 +141,7 @@ int zeroEnergyModes(DieIntegration integration, int order) {
   MeshfreeParameters mp;
   mp.integration = integration;
   mp.gauss_order = order;
-  AxisymmetricEfgBody body(RectangleDomain{0.0, 5.0, 0.0, 4.0}, 6, 5, mp, CloudPerturbation{},
+  EfgSolidBody body(RectangleDomain{0.0, 5.0, 0.0, 4.0}, 6, 5, mp, CloudPerturbation{},
                            std::make_unique<MooneyRivlin>(MooneyRivlinMaterial{1.0, 0.0, 50.0}));
   const Eigen::MatrixXd K(body.assembleTangent(0));
   const Eigen::VectorXd lambda = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(K).eigenvalues();
@@ -179,7 +179,7 @@ TEST(StabilizedNodalQuadrature, SubcellDifferencesVanishForLinearFields) {
 TEST(StabilizedNodalQuadrature, TangentIsTheDerivativeOfTheInternalForce) {
   MeshfreeParameters mp;
   mp.integration = DieIntegration::StabilizedNodal;
-  AxisymmetricEfgBody body(RectangleDomain{0.0, 5.0, 0.0, 4.0}, 7, 6, mp, CloudPerturbation{0.2, 3},
+  EfgSolidBody body(RectangleDomain{0.0, 5.0, 0.0, 4.0}, 7, 6, mp, CloudPerturbation{0.2, 3},
                            std::make_unique<MooneyRivlin>(MooneyRivlinMaterial{1.0, 0.2, 60.0}));
   // A deformed, stressed state: a non-uniform compression, in ten increments.
   Eigen::VectorXd u(body.dofCount());

@@ -1,0 +1,55 @@
+#include "die_efgm/NodalStabilization.hpp"
+
+#include <cmath>
+
+namespace flexdie {
+
+NodalStabilization::NodalStabilization(Eigen::Index dofs, double alpha, double shear_modulus)
+    : alpha_(alpha), shear_modulus_(shear_modulus), force_(Eigen::VectorXd::Zero(dofs)) {}
+
+void NodalStabilization::addPoint(const NodalIntegrationPoint& point) {
+  const Eigen::Index n = Eigen::Index(point.shape.nodes.size());
+  Eigen::MatrixXd gram = Eigen::MatrixXd::Zero(n, n);
+  for (const SmoothingSubcell& sub : point.subcells)
+    gram.noalias() += sub.weight * (sub.difference.transpose() * sub.difference);
+  gram_.push_back(std::move(gram));
+}
+
+double NodalStabilization::modulus(const MaterialPoint& p) const {
+  return alpha_ * (shear_modulus_ + std::abs(p.sigma.trace()) / 3.0);
+}
+
+void NodalStabilization::addTangent(int index, const MaterialPoint& point,
+                                    const std::vector<int>& local, bool identity,
+                                    Eigen::MatrixXd& both) const {
+  if (!active()) return;
+  const double c = modulus(point);
+  const Eigen::MatrixXd& gram = gram_[size_t(index)];
+  if (identity) {
+    both.noalias() += c * gram;
+    return;
+  }
+  for (Eigen::Index b = 0; b < gram.cols(); ++b)
+    for (Eigen::Index a = 0; a < gram.rows(); ++a) both(local[a], local[b]) += c * gram(a, b);
+}
+
+void NodalStabilization::advance(const Eigen::VectorXd& du,
+                                 const std::vector<MaterialPoint>& points) {
+  for (size_t q = 0; q < gram_.size() && alpha_ > 0; ++q) {
+    const ShapeValues& shape = points[q].shape;
+    const Eigen::Index n = Eigen::Index(shape.nodes.size());
+    Eigen::MatrixX2d dU(n, 2);  // columns u_r, u_z over the point's nodes
+    for (Eigen::Index a = 0; a < n; ++a) dU.row(a) = du.segment<2>(2 * shape.nodes[a]).transpose();
+    // A matrix-vector product per component (Eigen's general product with 2 rows spent most of
+    // its time packing).
+    const Eigen::MatrixXd& gram = gram_[q];
+    Eigen::MatrixX2d f(n, 2);
+    f.col(0).noalias() = gram.transpose() * dU.col(0);
+    f.col(1).noalias() = gram.transpose() * dU.col(1);
+    const double c = modulus(points[q]);
+    for (Eigen::Index a = 0; a < n; ++a)
+      force_.segment<2>(2 * shape.nodes[a]) += c * f.row(a).transpose();
+  }
+}
+
+}  // namespace flexdie
