@@ -73,7 +73,7 @@ struct DieParameters {
   // ("die.wall", top down), [0, height]; 0: none.
   double wall_surface_depth = 0;
   // Springs D = factor |S_ii| (the last condensed S) on the interface points, added to the
-  // factorised tangent and taken off the condensed S again (exact, DieModel::condenseTangent):
+  // factorised tangent and taken off the condensed S again (exact, DieCondensation):
   // they keep it positive definite under the die's pressure, [0, 100]; 0: K itself.
   double interface_shift = 1.0;
   // Increments that reuse the last factorised tangent K' (and its condensed S) before a new one

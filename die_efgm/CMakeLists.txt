@@ -6,6 +6,7 @@ add_library(flexdie_die_efgm
   CellGridNeighbourSearch.cpp
   EfgSolidBody.cpp
   FixedPatternAssembler.cpp
+  DieCondensation.cpp
   DieMaterialFactory.cpp
   DieModel.cpp
   HypoelasticJaumann.cpp

@@ -70,6 +70,7 @@ DieModel::DieModel(const DieParameters& die, const SceneParameters& scene)
                                          "die interface point " + std::to_string(p)));
   }
   Gm_ = body_->displacementMap(interface_shapes_);
+  condensation_ = std::make_unique<DieCondensation>(Gm_);
   lambda_ = Eigen::VectorXd::Zero(Gm_.rows());
   internal_force_ = body_->internalForce();
   setUpBoundaryRing();
@@ -132,34 +133,34 @@ CondensedSystem DieModel::condense(const IncrementLoad& load) {
   if (load.increment != planned_increment_) {
     planned_increment_ = load.increment;
     plan_.tangent_age = tangent_age_;
-    plan_.indefinite = indefinite_tangent_;
-    plan_.reuse = tangent_age_ < parameters_.tangent_reuse && S_.rows() == Gm_.rows() &&
-                  solver_.symmetry() == Symmetry::SymmetricPositiveDefinite;
-    plan_.shift = plan_.reuse ? Eigen::VectorXd() : interfaceShift();  // for a new tangent
+    plan_.indefinite = condensation_->indefinite();
+    plan_.reuse = tangent_age_ < parameters_.tangent_reuse && condensation_->condensed() &&
+                  condensation_->symmetry() == Symmetry::SymmetricPositiveDefinite;
+    plan_.shift = plan_.reuse ? Eigen::VectorXd()  // for a new tangent
+                              : condensation_->interfaceShift(parameters_.interface_shift);
   }
   tangent_age_ = plan_.tangent_age;
-  indefinite_tangent_ = plan_.indefinite;
+  condensation_->setIndefinite(plan_.indefinite);
   if (plan_.reuse) {
     ++tangent_age_;
-    return condenseWithLastTangent();
+    condensation_->solve(f_);  // the last tangent's K', S and D, this increment's f
+    return condensedSystem(0.0);
   }
   tangent_age_ = 0;
-  return condenseTangent("die stiffness, increment " + std::to_string(increment_));
+  // A new tangent K, with the springs D of plan_ (DieCondensation).
+  const auto assembly_start = std::chrono::steady_clock::now();
+  condensation_->setTangent(body_->assembleTangent(increment_), plan_.shift);
+  const double assembly_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - assembly_start).count();
+  condensation_->condense(f_, increment_, "die stiffness, increment " + std::to_string(increment_));
+  return condensedSystem(assembly_seconds);
 }
 
-// die { tangent_reuse }: K' (factorised), S and D of the last condenseTangent(), the right-hand
-// side of this increment: u0 = K'^-1 f, d0 = Gm u0, g = S' d0.
-CondensedSystem DieModel::condenseWithLastTangent() {
-  u0_ = solver_.solve(f_);
-  return condensedSystem(0.0);
-}
-
-// S and g = S' Gm u0 (u0 = K'^-1 f solved), sent to the coupler; recover() may follow.
+// S and g = S' Gm K'^-1 f, sent to the coupler; recover() may follow.
 CondensedSystem DieModel::condensedSystem(double assembly_seconds) {
-  d0_ = Gm_ * u0_;
   CondensedSystem system;
-  system.S = S_;
-  system.g = Sp_ * d0_;
+  system.S = condensation_->S();
+  system.g = condensation_->g();
   system.geometry = interfaceGeometry();
   system.symmetric = true;
   system.assembly_seconds = assembly_seconds;
@@ -168,146 +169,12 @@ CondensedSystem DieModel::condensedSystem(double assembly_seconds) {
   return system;
 }
 
-// K at the current state, factorised, condensed with the right-hand side f_ (class comment).
-// The factorised matrix is K' = K + Gm^T D Gm (D = interfaceShift(), kept in plan_, springs on the
-// points): by the Woodbury identity (Gm K'^-1 Gm^T)^-1 = S + D exactly, so S = S' - D with
-// S' = (Gm K'^-1 Gm^T)^-1, and the recovery du = u0' + Y' S' (d - d0') (class comment).
-// K itself, whose top face is free, turns indefinite under the die's pressure (the rotational
-// modes' geometric stiffness -p); K' stays positive definite while S + D does and the interior
-// (Gm du = 0) is stable, so it is factorised by supernodal Cholesky, backward stable, instead of
-// LDL^T without pivoting: no increment of scenes A and B needs LDL^T (history.csv,
-// die_indefinite_tangent).
-CondensedSystem DieModel::condenseTangent(const std::string& context) {
-  const auto assembly_start = std::chrono::steady_clock::now();
-  K_ = body_->assembleTangent(increment_);
-  shift_ = plan_.shift;
-  if (shift_.size()) addInterfaceSprings();
-  const Eigen::SparseMatrix<double>& K = shift_.size() ? shifted_ : K_;
-  const double assembly_seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - assembly_start).count();
-  factorize(K, context);
-  const Eigen::SparseMatrix<double> GmT = Gm_.transpose();
-  u0_ = solver_.solve(f_);
-  // C = Gm K'^-1 Gm^T and Y' = K'^-1 Gm^T; with Cholesky C = W^T W, W = L^-1 P Gm^T, and
-  // Y' = P^T L^-T W.
-  Eigen::MatrixXd C = solver_.compliance(GmT, &Y_);
-  if (solver_.symmetry() == Symmetry::SymmetricIndefinite) {
-    // LDL^T has no pivoting: if a tiny pivot spoiled the solves (normwise backward error
-    // |K y - b| / (|K| |y| + |b|) above 1e-12), factorise with LU instead.
-    const double k = K.norm();
-    const double eY = (K * Y_ - GmT).norm() / (k * Y_.norm() + GmT.norm());
-    const double eu = (K * u0_ - f_).norm() / (k * u0_.norm() + f_.norm() + 1e-300);
-    if (!(eY <= 1e-12) || !(eu <= 1e-12)) {
-      solver_.factorize(K, Symmetry::General, context + " (indefinite, LU)");
-      u0_ = solver_.solve(f_);
-      C = solver_.compliance(GmT, &Y_);
-    }
-  }
-  C = 0.5 * (C + C.transpose()).eval();
-  const Eigen::FullPivLU<Eigen::MatrixXd> lu(C);
-  if (!lu.isInvertible() || lu.rcond() < 1e-14)
-    throw NumericalBreakdown("die: interface compliance Gm K^-1 Gm^T is singular (rcond " +
-                             std::to_string(lu.rcond()) + "), " + context);
-  Sp_ = lu.inverse();
-  Sp_ = 0.5 * (Sp_ + Sp_.transpose()).eval();
-  S_ = Sp_;
-  if (shift_.size()) S_.diagonal() -= shift_;
-  return condensedSystem(assembly_seconds);
-}
-
-// K' = K + Gm^T D Gm into shifted_. Where K's pattern holds every DOF pair an interface point
-// couples (scene A's and B's nodal-integration dies: a point's MLS support lies inside its
-// node's smoothed-gradient support), the entries D_i Gm_ia Gm_ib are listed once and added to
-// K's values each increment; otherwise (background cells on a coarse cloud) by a sparse sum.
-void DieModel::addInterfaceSprings() {
-  if (springs_in_pattern_) {
-    const bool same_pattern =
-        shifted_.nonZeros() == K_.nonZeros() && shifted_.outerSize() == K_.outerSize() &&
-        std::equal(K_.outerIndexPtr(), K_.outerIndexPtr() + K_.outerSize() + 1,
-                   shifted_.outerIndexPtr()) &&
-        std::equal(K_.innerIndexPtr(), K_.innerIndexPtr() + K_.nonZeros(),
-                   shifted_.innerIndexPtr());
-    if (spring_entries_.empty() || !same_pattern) listInterfaceSprings();
-  }
-  if (!springs_in_pattern_) {  // set by listInterfaceSprings()
-    const Eigen::SparseMatrix<double> springs = Gm_.transpose() * shift_.asDiagonal() * Gm_;
-    shifted_ = K_ + springs;
-    return;
-  }
-  std::copy(K_.valuePtr(), K_.valuePtr() + K_.nonZeros(), shifted_.valuePtr());
-  double* values = shifted_.valuePtr();
-  for (const SpringEntry& e : spring_entries_) values[e.position] += shift_(e.row) * e.coefficient;
-}
-
-void DieModel::listInterfaceSprings() {
-  shifted_ = K_;
-  spring_entries_.clear();
-  const Eigen::SparseMatrix<double> GmT = Gm_.transpose();  // column i: row i of Gm
-  const int* outer = K_.outerIndexPtr();
-  const int* rows = K_.innerIndexPtr();
-  for (Eigen::Index i = 0; i < GmT.cols(); ++i)
-    for (Eigen::SparseMatrix<double>::InnerIterator b(GmT, i); b; ++b)
-      for (Eigen::SparseMatrix<double>::InnerIterator a(GmT, i); a; ++a) {
-        const int* end = rows + outer[b.row() + 1];
-        const int* row = std::lower_bound(rows + outer[b.row()], end, int(a.row()));
-        if (row == end || *row != a.row()) {
-          springs_in_pattern_ = false;
-          spring_entries_.clear();
-          return;
-        }
-        spring_entries_.push_back({int(row - rows), int(i), a.value() * b.value()});
-      }
-}
-
-// D = shift factor * |S_ii| of the last condensed S (scaled per point: S grows with the ring's
-// radius), floored at 1e-3 of its largest entry; none before the first condensation (the
-// unstressed K is positive definite) or with a shift factor of 0.
-Eigen::VectorXd DieModel::interfaceShift() const {
-  const double beta = parameters_.interface_shift;
-  if (!(beta > 0) || Gm_.rows() == 0 || S_.rows() != Gm_.rows()) return {};
-  const Eigen::VectorXd diagonal = S_.diagonal().cwiseAbs();
-  const double floor = 1e-3 * diagonal.maxCoeff();
-  if (!(floor > 0) || !diagonal.allFinite()) return {};
-  return beta * diagonal.cwiseMax(floor);
-}
-
-// CHOLMOD while K is positive definite. Under a large compressive (hydrostatic) stress the die's
-// own tangent, whose top face is free until the coupler adds the contact stiffness, has the
-// physical negative stiffness -p |skew grad u|^2 of the rotational modes and may be indefinite;
-// the condensation stays exact with a symmetric indefinite LDL^T of the same K (CHOLMOD, no
-// pivoting, its solves checked in condense() with LU as the fallback), and the coupled system
-// S + Kc is positive definite whenever the monolithic one is. Once indefinite, the tangent
-// usually stays so (the pressure only grows): LDL^T first then, Cholesky retried every 50
-// increments; LDL^T is several times faster than UMFPACK's LU on the die's tangent.
-void DieModel::factorize(const Eigen::SparseMatrix<double>& K, const std::string& context) {
-  if (indefinite_tangent_ && increment_ % 50 != 0) {
-    solver_.factorize(K, Symmetry::SymmetricIndefinite, context + " (indefinite, LDL^T)");
-    return;
-  }
-  try {
-    solver_.factorize(K, Symmetry::SymmetricPositiveDefinite, context);
-    indefinite_tangent_ = false;
-  } catch (const NumericalBreakdown&) {
-    solver_.factorize(K, Symmetry::SymmetricIndefinite, context + " (indefinite, LDL^T)");
-    indefinite_tangent_ = true;
-  }
-}
-
-// dlambda = S (d - d0) with S = S' - D and d0 = K^-1 f mapped: S' (d - d0') - D d, and
-// du = u0' + Y' (dlambda + D d) = u0' + Y' S' (d - d0') (condenseTangent()).
-void DieModel::recoverIncrement(const Eigen::VectorXd& d) {
-  const Eigen::VectorXd interface_force = Sp_ * (d - d0_);
-  dlambda_ = interface_force;
-  if (shift_.size()) dlambda_ -= shift_.cwiseProduct(d);
-  du_ = u0_ + Y_ * interface_force;
-}
-
 Recovery DieModel::recover(const Eigen::VectorXd& interface_increment) {
   FLEXDIE_ASSERT(condensed_, "die recover() before condense()");
-  if (interface_increment.size() != d0_.size())
+  if (interface_increment.size() != condensation_->interfaceSize())
     throw UserError("die: interface increment has " + std::to_string(interface_increment.size()) +
-                    " entries, expected " + std::to_string(d0_.size()));
-  recoverIncrement(interface_increment);
+                    " entries, expected " + std::to_string(condensation_->interfaceSize()));
+  condensation_->recover(interface_increment, du_, dlambda_);
   recovered_ = true;
   const StrainIncrementMeasure measure =
       body_->measureIncrement(du_, parameters_.strain_increment_cell_mean);
@@ -348,21 +215,20 @@ CorrectionSystem DieModel::condenseCorrection() {
   CorrectionSystem c;
   f_ = outOfBalance();
   c.residual_norm = outOfBalanceNorm();
-  u0_ = solver_.solve(f_);
-  d0_ = Gm_ * u0_;
-  c.g = Sp_ * d0_;
+  condensation_->solve(f_);
+  c.g = condensation_->g();
   c.geometry = interfaceGeometry();
   recovered_ = false;
   return c;
 }
 
 void DieModel::applyCorrection(const Eigen::VectorXd& d) {
-  if (d.size() != d0_.size())
+  if (d.size() != condensation_->interfaceSize())
     throw UserError("die: interface correction has " + std::to_string(d.size()) +
-                    " entries, expected " + std::to_string(d0_.size()));
+                    " entries, expected " + std::to_string(condensation_->interfaceSize()));
   if (!before_correction_)  // the committed trial's state
     before_correction_ = Saved{body_->state(), lambda_, contact_lambda_, internal_force_};
-  recoverIncrement(d);
+  condensation_->recover(d, du_, dlambda_);
   // A correction larger than an admissible step (r2) is a diverging iteration.
   const StrainIncrementMeasure measure =
       body_->measureIncrement(du_, parameters_.strain_increment_cell_mean);
@@ -450,7 +316,7 @@ Summary DieModel::summary() const {
     volume += J * p.weight;
   }
   s["die_min_jacobian"] = min_j;
-  s["die_indefinite_tangent"] = indefinite_tangent_ ? 1.0 : 0.0;
+  s["die_indefinite_tangent"] = condensation_->indefinite() ? 1.0 : 0.0;
   s["die_mean_pressure"] = pressure / volume;
   s["die_volume_change"] = boundaryVolume() / boundary_volume0_ - 1;
   return s;

@@ -7,14 +7,8 @@
 // z = height) at their physical positions, and the wall-face nodes less than wall_surface_depth
 // below the top corner too (surface "wall"); the interface DOFs are the physical displacement
 // increments d = Gm du of those points (Gm the MLS map from nodal parameters), so the G sent to
-// the coupler is the identity. With one CHOLMOD factorisation per increment of
-// K' = K + Gm^T D Gm (D >= 0 diagonal springs on the interface points, interfaceShift()):
-//   C = Gm K'^{-1} Gm^T,  u0 = K'^{-1} f,  S' = C^{-1},  S = S' - D,  d0 = Gm u0,  g = S' d0,
-// and after the coupler's answer d:
-//   dlambda = S' (d - d0) - D d,  du = u0 + Y S' (d - d0),  Y = K'^{-1} Gm^T,
-// which is K du = f + Gm^T dlambda, Gm du = d exactly (Woodbury); D = 0 gives the plain
-// S = (Gm K^{-1} Gm^T)^{-1}. With K' = P^T L L^T P, C = W^T W and Y = P^T L^{-T} W with
-// W = L^{-1} P Gm^T (SparseSolver::compliance): C exactly symmetric, and each recovery a product.
+// the coupler is the identity. The condensation onto them, with its springs D on the interface
+// points (K' = K + Gm^T D Gm) and its factorisation fallbacks, is DieCondensation.
 // With die { tangent_reuse: k } the k increments after a new tangent keep its factorised K', S
 // and D and condense only their own f: a lagged tangent, for which the recovery is exact, whose
 // lag the residual-force correction takes up (condense()).
@@ -34,6 +28,7 @@
 #include "base/DieParameters.hpp"
 #include "base/SceneParameters.hpp"
 #include "base/SparseSolver.hpp"
+#include "die_efgm/DieCondensation.hpp"
 #include "die_efgm/EfgSolidBody.hpp"
 
 namespace flexdie {
@@ -69,7 +64,8 @@ class DieModel final : public CoupledParticipant {
   double boundaryVolume() const;  // enclosed by the deformed boundary [mm^3]
   double boundaryVolume0() const { return boundary_volume0_; }  // initial
   Summary summary() const;
-  const Eigen::SparseMatrix<double>& stiffness() const { return K_; }  // K of the last new tangent
+  // K of the last new tangent.
+  const Eigen::SparseMatrix<double>& stiffness() const { return condensation_->tangent(); }
   const Eigen::VectorXd& rightHandSide() const { return f_; }  // f of the last condense(Correction)
   const Eigen::SparseMatrix<double>& interfaceMap() const { return Gm_; }
   // du of the last recover() or applyCorrection().
@@ -81,14 +77,7 @@ class DieModel final : public CoupledParticipant {
   // |R| / max(|f_ext|, |f_int|) of the current state, with the contact's total forces in place
   // of lambda_.
   double outOfBalanceNorm() const;
-  void factorize(const Eigen::SparseMatrix<double>& K, const std::string& context);
-  Eigen::VectorXd interfaceShift() const;
-  void addInterfaceSprings();
-  void listInterfaceSprings();
-  void recoverIncrement(const Eigen::VectorXd& interface_increment);
-  CondensedSystem condenseWithLastTangent();
   CondensedSystem condensedSystem(double assembly_seconds);
-  CondensedSystem condenseTangent(const std::string& context);
 
   DieParameters parameters_;
   bool write_vtk_ = false;  // scene output { vtk: true }
@@ -114,19 +103,8 @@ class DieModel final : public CoupledParticipant {
   double stroke_ = 0;
   long increment_ = 0;
   // The trial increment.
-  SparseSolver solver_;
-  Eigen::SparseMatrix<double> K_;
-  Eigen::VectorXd f_, u0_, d0_, du_, dlambda_;
-  Eigen::MatrixXd Y_, S_, Sp_;           // Y' = K'^-1 Gm^T, S, S' = S + D (condenseTangent())
-  Eigen::VectorXd shift_;                // D, empty: none
-  Eigen::SparseMatrix<double> shifted_;  // K' = K + Gm^T D Gm
-  struct SpringEntry {
-    int position;        // in K's value array
-    int row;             // interface DOF i
-    double coefficient;  // Gm_ia Gm_ib
-  };
-  std::vector<SpringEntry> spring_entries_;
-  bool springs_in_pattern_ = true;
+  std::unique_ptr<DieCondensation> condensation_;
+  Eigen::VectorXd f_, du_, dlambda_;
   double stroke_increment_ = 0;
   bool condensed_ = false, recovered_ = false;
   int tangent_age_ = 0;  // increments since the tangent was last assembled (tangent_reuse)
@@ -136,13 +114,12 @@ class DieModel final : public CoupledParticipant {
   // first time.
   struct TangentPlan {
     int tangent_age = 0;      // tangent_age_ before it
-    bool indefinite = false;  // indefinite_tangent_ before it
+    bool indefinite = false;  // DieCondensation::indefinite() before it
     bool reuse = false;       // the last tangent again (tangent_reuse)
-    Eigen::VectorXd shift;    // D of a new tangent (interfaceShift() from the last S)
+    Eigen::VectorXd shift;    // D of a new tangent (DieCondensation::interfaceShift)
   };
   long planned_increment_ = 0;
   TangentPlan plan_;
-  bool indefinite_tangent_ = false;
   // Committed-state diagnostics.
   Eigen::VectorXd internal_force_;
   double last_strain_increment_ = 0;
