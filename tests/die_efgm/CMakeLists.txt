@@ -1,6 +1,7 @@
 # tests for die_efgm/ (each test names its reference and tolerance in a comment)
 add_executable(test_die_efgm
   BlockCompressionTest.cpp
+  CellGridNeighbourSearchTest.cpp
   DieModelTest.cpp
   GalerkinPatchTest.cpp
   LameCylinderTest.cpp
