@@ -4,8 +4,8 @@
 #include <unistd.h>
 
 #include <chrono>
-#include <cstdlib>
 #include <csignal>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -21,6 +21,7 @@
 #include "protocol/ParticipantProcess.hpp"
 #include "protocol/PrintableText.hpp"
 #include "protocol/RunRecordWriter.hpp"
+#include "protocol/RunToken.hpp"
 #include "protocol/SceneLoader.hpp"
 #include "protocol/ZmqChannel.hpp"
 
@@ -45,12 +46,13 @@ const char* const kOptions =
     "                               proto/scene.proto)\n"
     "  --launch                     start the scene's participants on this machine (each with\n"
     "                               --connect, --scene, --role, --run-id) and reap them\n"
-    "  --endpoint ENDPOINT          where to listen (default: ipc://DIR/coupler.ipc; e.g.\n"
-    "                               tcp://0.0.0.0:5555 for participants on other hosts)\n"
+    "  --endpoint ENDPOINT          where to listen (default: ipc://DIR/coupler.ipc);\n"
+    "                               tcp://:5555 listens on 127.0.0.1, tcp://0.0.0.0:5555 on\n"
+    "                               every interface (participants on other hosts)\n"
     "  --output DIR                 the output folder (default: the scene's output.folder,\n"
     "                               out/NAME)\n"
-    "  --run-id ID                  the run id the participants must send (default: the\n"
-    "                               scene's name)\n"
+    "  --run-id ID                  the run token the participants must send (default: 128\n"
+    "                               random bits, printed on stderr; --launch passes it)\n"
     "  --progress                   a live progress line on stderr\n"
     "  --handshake-timeout SECONDS  longest wait for all participants to connect (default: the\n"
     "                               scene's numerics.handshake_timeout_s, 30)\n"
@@ -138,6 +140,16 @@ void writeReport(const std::string& folder, const fs::path& report) {
               << "data in " << folder << " is complete" << std::endl;
 }
 
+// What a user needs to start the participants by hand: the endpoint and the run token.
+void announce(const SceneParameters& scene, const std::string& scene_file,
+              const std::string& endpoint, const std::string& run_id) {
+  std::string roles;
+  for (const auto& p : scene.participants) roles += (roles.empty() ? "" : ", ") + p.role;
+  std::cerr << "flexdie-coupler: waiting for the participants (" << roles << ") at " << endpoint
+            << "; start each with --connect " << endpoint << " --scene " << scene_file
+            << " --role ROLE --run-id " << run_id << std::endl;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -149,8 +161,8 @@ int main(int argc, char** argv) {
   ProcessLauncher launcher;
   std::string report_folder;  // set when the scene asks for plots
   DataPaths data;
-  std::string run_folder;     // the output folder, once known (run.json)
-  std::signal(SIGINT, Coupler::requestStop);   // Ctrl-C or kill: stop cleanly, keep the output
+  std::string run_folder;                     // the output folder, once known (run.json)
+  std::signal(SIGINT, Coupler::requestStop);  // Ctrl-C or kill: stop cleanly, keep the output
   std::signal(SIGTERM, Coupler::requestStop);
   retainFreedMemory();
   try {
@@ -168,13 +180,14 @@ int main(int argc, char** argv) {
     if (scene.output.plots) report_folder = folder;
     const std::string bin = fs::canonical("/proc/self/exe").parent_path();
     data = dataPaths(bin);
-    const double handshake_timeout = options.count("handshake-timeout")
-                                         ? secondsOption("handshake-timeout", options.at("handshake-timeout"))
-                                         : scene.numerics.handshake_timeout_s;
+    const double handshake_timeout =
+        options.count("handshake-timeout")
+            ? secondsOption("handshake-timeout", options.at("handshake-timeout"))
+            : scene.numerics.handshake_timeout_s;
 
     hub = std::make_unique<ZmqRouterHub>(options.count("endpoint") ? options.at("endpoint")
                                                                    : defaultEndpoint(folder));
-    CouplerOptions coupler_options{options.count("run-id") ? options.at("run-id") : scene.name,
+    CouplerOptions coupler_options{options.count("run-id") ? options.at("run-id") : drawRunToken(),
                                    folder, hub->endpoint(), options.count("progress") > 0, options};
     coupler = std::make_unique<Coupler>(scene, coupler_options);
     admission = std::make_unique<ParticipantAdmission>(scene, coupler_options.run_id, folder);
@@ -184,14 +197,17 @@ int main(int argc, char** argv) {
       std::ofstream pids(folder + "/participants.pid");
       for (const auto& p : scene.participants) {
         auto argv_p = commandOf(p, bin, options.at("scene"));
-        for (const char* a : {"--connect", hub->endpoint().c_str(), "--scene",
-                              options.at("scene").c_str(), "--role", p.role.c_str(), "--run-id",
-                              coupler_options.run_id.c_str()})
+        for (const char* a :
+             {"--connect", hub->endpoint().c_str(), "--scene", options.at("scene").c_str(),
+              "--role", p.role.c_str(), "--run-id", coupler_options.run_id.c_str()})
           argv_p.push_back(a);
         launcher.launch(p.role, argv_p);
         pids << p.role << ' ' << launcher.pids().at(p.role) << std::endl;
       }
-      hub->setLivenessProbe([&launcher](const std::string& role) { return launcher.failureOf(role); });
+      hub->setLivenessProbe(
+          [&launcher](const std::string& role) { return launcher.failureOf(role); });
+    } else {
+      announce(scene, options.at("scene"), hub->endpoint(), coupler_options.run_id);
     }
 
     // Admit every participant as it connects (checking launched children meanwhile).
@@ -216,7 +232,8 @@ int main(int argc, char** argv) {
         for (const auto& role : admission->missingRoles()) roles += " " + role;
         throw UserError("timed out after " + std::to_string(handshake_timeout) +
                         " s waiting for the participants (" + roles + " ) to connect to " +
-                        hub->endpoint() + "; start them with --connect " + hub->endpoint());
+                        hub->endpoint() + "; start them with --connect " + hub->endpoint() +
+                        " --run-id " + coupler_options.run_id);
       }
     }
     hub->closeAdmission();
@@ -239,9 +256,9 @@ int main(int argc, char** argv) {
     if (coupler) {
       // A numerical stop leaves the participants alive with their last committed state: they
       // write it (tag "stop") before they exit. The receiver names the increment itself.
-      coupler->abortAll(e.what(),
-                        dynamic_cast<const NumericalBreakdown*>(&e) ? "stop" : "");
-      writeRunRecord(coupler->record(false, printableText(message, 4000)), run_folder + "/run.json");
+      coupler->abortAll(e.what(), dynamic_cast<const NumericalBreakdown*>(&e) ? "stop" : "");
+      writeRunRecord(coupler->record(false, printableText(message, 4000)),
+                     run_folder + "/run.json");
     }
     launcher.waitAll(3.0);
     launcher.terminateAll(2.0);

@@ -8,11 +8,13 @@ add_library(flexdie_protocol
   InprocChannel.cpp
   MessageCheck.cpp
   MessageConversion.cpp
+  MessageSizeLimit.cpp
   ParticipantAdmission.cpp
   ParticipantClient.cpp
   ParticipantProcess.cpp
   RemoteParticipant.cpp
   RunRecordWriter.cpp
+  RunToken.cpp
   SceneLoader.cpp
   SceneReader.cpp
   SheetBlock.cpp

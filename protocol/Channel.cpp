@@ -3,6 +3,7 @@
 #include <chrono>
 
 #include "base/Error.hpp"
+#include "protocol/MessageSizeLimit.hpp"
 #include "protocol/Version.hpp"
 
 namespace flexdie {
@@ -25,6 +26,14 @@ wire::Envelope Channel::receive(double timeout_s) {
     if (auto bytes = receiveBytes(slice_ms)) {
       seconds_waiting_ += std::chrono::duration<double>(Clock::now() - start).count();
       bytes_received_ += bytes->size();
+      if (const std::size_t limit = messageSizeLimit(shape_); bytes->size() > limit)
+        throw UserError("message from '" + peer_ + "' of " + std::to_string(bytes->size()) +
+                        " bytes exceeds the limit of " + std::to_string(limit) + " bytes " +
+                        (shape_.known
+                             ? "for its interface (n = " + std::to_string(shape_.interface_dofs) +
+                                   ", m = " + std::to_string(shape_.points) + ")"
+                             : "before the handshake") +
+                        " (docs/protocol.md, \"Message size\")");
       wire::Envelope envelope;
       if (!envelope.ParseFromString(*bytes))
         throw UserError("message from '" + peer_ + "' is not a valid flexdie Envelope (" +
@@ -37,8 +46,7 @@ wire::Envelope Channel::receive(double timeout_s) {
       throw PeerLost("'" + peer_ + "' is gone: " + why);
     const double waited = std::chrono::duration<double>(Clock::now() - start).count();
     if (timeout_s > 0 && waited > timeout_s)
-      throw PeerLost("no message from '" + peer_ + "' within " + std::to_string(timeout_s) +
-                     " s");
+      throw PeerLost("no message from '" + peer_ + "' within " + std::to_string(timeout_s) + " s");
   }
 }
 

@@ -63,8 +63,8 @@ class Checker {
              " must be finite and >= 0");
       for (auto p : s.points())
         if (p >= points)
-          fail(field + ".surfaces['" + s.name() + "'] names point " + std::to_string(p) +
-               " of " + std::to_string(points));
+          fail(field + ".surfaces['" + s.name() + "'] names point " + std::to_string(p) + " of " +
+               std::to_string(points));
     }
     if (g.dof_names_size() != 0) size(g.dof_names_size(), dofs, field + ".dof_names");
   }
@@ -128,6 +128,10 @@ class Checker {
       case wire::Envelope::kHello: {
         const auto& h = envelope_.hello();
         if (h.role().empty()) fail("hello.role is empty");
+        // g carries n doubles, and no message exceeds 2 GiB (ZMQ_MAXMSGSIZE): 2^28 at most.
+        if (h.interface_dofs() > (1u << 28))
+          fail("hello.interface_dofs = " + std::to_string(h.interface_dofs()) +
+               " exceeds the 268435456 doubles a message can carry");
         geometry(h.geometry(), "hello.geometry", h.interface_dofs(),
                  static_cast<unsigned>(h.geometry().points_size() / 2));
         if (h.geometry().points_size() % 2) fail("hello.geometry.points has an odd count");
@@ -153,7 +157,8 @@ class Checker {
             fail("limits: " + l.kind() + " has a non-finite location");
         }
         for (const auto& [name, value] : envelope_.limits().quantity_increments())
-          if (!std::isfinite(value)) fail("limits.quantity_increments['" + name + "'] is not finite");
+          if (!std::isfinite(value))
+            fail("limits.quantity_increments['" + name + "'] is not finite");
         break;
       case wire::Envelope::kBeginIncrement:
         begin(envelope_.begin_increment(), "begin_increment");

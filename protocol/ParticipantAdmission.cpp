@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "base/Error.hpp"
+#include "protocol/PrintableText.hpp"
 #include "protocol/RemoteParticipant.hpp"
 
 namespace flexdie {
@@ -17,14 +18,18 @@ ParticipantAdmission::ParticipantAdmission(const SceneParameters& scene, std::st
   for (const auto& p : scene.participants) roles_.push_back(p.role);
 }
 
+// The run id is checked first and never echoed: a stranger learns neither the token nor the
+// scene's roles.
 std::string ParticipantAdmission::refusal(const wire::Hello& hello) const {
+  if (hello.run_id() != run_id_)
+    return "run id '" + printableText(hello.run_id(), 64) +
+           "' is not this run's (start the participant with the --run-id the coupler printed)";
   const auto missing = missingRoles();
+  const std::string role = printableText(hello.role(), 64);
   if (std::find(missing.begin(), missing.end(), hello.role()) == missing.end())
     return admitted_.count(hello.role())
-               ? "role '" + hello.role() + "' connected twice"
-               : "role '" + hello.role() + "' is not a participant of scene '" + scene_name_ + "'";
-  if (hello.run_id() != run_id_)
-    return "run id '" + hello.run_id() + "' differs from the coupler's '" + run_id_ + "'";
+               ? "role '" + role + "' connected twice"
+               : "role '" + role + "' is not a participant of scene '" + scene_name_ + "'";
   return {};
 }
 
@@ -48,14 +53,14 @@ std::string ParticipantAdmission::admit(std::unique_ptr<Channel> channel) {
     }
     return "handshake refused: " + refused;
   }
-  channel->setPeerShape({hello.interface_dofs(),
-                         static_cast<unsigned>(hello.geometry().points_size() / 2), true});
+  channel->setPeerShape(
+      {hello.interface_dofs(), static_cast<unsigned>(hello.geometry().points_size() / 2), true});
   wire::Envelope welcome;
   welcome.mutable_welcome()->set_run_id(run_id_);
   welcome.mutable_welcome()->set_output_folder(output_folder_);
   channel->send(welcome, 0);
-  admitted_[hello.role()] = std::make_unique<RemoteParticipant>(
-      std::move(channel), hello.role(), hello.software(), reply_timeout_s_);
+  admitted_[hello.role()] = std::make_unique<RemoteParticipant>(std::move(channel), hello.role(),
+                                                                hello.software(), reply_timeout_s_);
   return {};
 }
 

@@ -1,10 +1,12 @@
 // The handshake (docs/protocol.md, "Sequence"): each participant's first message on its channel
-// is Hello; the coupler checks its role (one of the scene's, not connected yet) and run id and
-// answers at once with Welcome (run id, output folder). A channel whose first message is not a
-// valid Hello of a missing role with the coupler's run id is dropped, never obeyed: admit()
-// returns why (a well-formed Hello is answered with Abort naming the refusal first), and the
-// handshake goes on waiting for the scene's roles. An admitted participant becomes a RemoteParticipant, its channel sized by its Hello
-// (n interface DOFs, m points). The run starts when every role of the scene is admitted.
+// is Hello; the coupler checks its run id (the run token, protocol/RunToken.hpp) and role (one of
+// the scene's, not connected yet) and answers at once with Welcome (run id, output folder). A
+// channel whose first message is not a valid Hello of a missing role with the coupler's run id is
+// dropped, never obeyed: admit() returns why (a well-formed Hello is answered with Abort naming
+// the refusal first, without the coupler's run id), and the handshake goes on waiting for the
+// scene's roles. An admitted participant becomes a RemoteParticipant, its channel sized by its
+// Hello (n interface DOFs, m points; also its message size limit). The run starts when every role
+// of the scene is admitted.
 #pragma once
 
 #include <map>
@@ -20,8 +22,7 @@ namespace flexdie {
 
 class ParticipantAdmission {
  public:
-  ParticipantAdmission(const SceneParameters& scene, std::string run_id,
-                       std::string output_folder);
+  ParticipantAdmission(const SceneParameters& scene, std::string run_id, std::string output_folder);
 
   // Receives one participant's Hello (waiting up to numerics.handshake_timeout_s) and answers.
   // Returns "" when the participant is admitted, else why its channel was dropped.

@@ -9,8 +9,12 @@
 
 namespace flexdie {
 
-ParticipantClient::ParticipantClient(Channel& channel, std::string run_id, double timeout_s)
-    : channel_(channel), run_id_(std::move(run_id)), timeout_s_(timeout_s) {}
+ParticipantClient::ParticipantClient(Channel& channel, std::string run_id, double timeout_s,
+                                     double handshake_timeout_s)
+    : channel_(channel),
+      run_id_(std::move(run_id)),
+      timeout_s_(timeout_s),
+      handshake_timeout_s_(handshake_timeout_s) {}
 
 wire::Envelope ParticipantClient::expect(wire::Envelope::BodyCase body, const char* what) {
   wire::Envelope e = channel_.receive(timeout_s_);
@@ -51,7 +55,11 @@ std::string ParticipantClient::connect(const CoupledParticipant& participant) {
   h.set_interface_dofs(static_cast<unsigned>(geometry.G.cols()));
   toWire(geometry, *h.mutable_geometry());
   channel_.send(hello, 0);
-  const wire::Envelope welcome = expect(wire::Envelope::kWelcome, "Welcome");
+  double wait = timeout_s_;
+  if (handshake_timeout_s_ > 0 && (wait <= 0 || handshake_timeout_s_ < wait))
+    wait = handshake_timeout_s_;
+  const wire::Envelope welcome = channel_.receive(wait);
+  check(welcome, {wire::Envelope::kWelcome}, "Welcome");
   if (welcome.welcome().run_id() != run_id_)
     throw UserError("the coupler runs '" + welcome.welcome().run_id() + "', this participant was " +
                     "started for run '" + run_id_ + "'");
@@ -62,8 +70,8 @@ std::string ParticipantClient::connect(const CoupledParticipant& participant) {
 }
 
 long ParticipantClient::exchange(CoupledParticipant& participant) {
-  responder_ = std::make_unique<ParticipantResponder>(
-      channel_.self(), participant, output_folder_, [this] { return channel_.secondsWaiting(); });
+  responder_ = std::make_unique<ParticipantResponder>(channel_.self(), participant, output_folder_,
+                                                      [this] { return channel_.secondsWaiting(); });
   try {
     wire::Envelope e = expect(wire::Envelope::kBeginIncrement, "BeginIncrement");
     for (;;) {
@@ -137,8 +145,7 @@ wire::Envelope ParticipantClient::iterateEquilibrium(CorrectionAnswer answer) {
       check(e, {wire::Envelope::kCorrectionIncrement, wire::Envelope::kSettle},
             "CorrectionIncrement or Settle");
     }
-    if (e.has_settle())
-      return sendCommitted(responder_->settle(fromWire(e.settle(), increment())));
+    if (e.has_settle()) return sendCommitted(responder_->settle(fromWire(e.settle(), increment())));
     const CorrectionIncrement order = fromWire(e.correction_increment(), increment());
     decision_due = order.last && order.next;
     answer = responder_->correct(order);

@@ -27,7 +27,11 @@ namespace flexdie {
 
 class ParticipantClient {
  public:
-  ParticipantClient(Channel& channel, std::string run_id, double timeout_s);
+  // timeout_s bounds the wait for each coupler message (0: as long as the connection stands);
+  // handshake_timeout_s, when > 0, bounds the wait for the Welcome: a coupler that is gone
+  // before the connection was made cannot be seen to drop it.
+  ParticipantClient(Channel& channel, std::string run_id, double timeout_s,
+                    double handshake_timeout_s = 0);
 
   // Returns the run's output folder, as the coupler announced it.
   std::string connect(const CoupledParticipant& participant);
@@ -56,6 +60,7 @@ class ParticipantClient {
   Channel& channel_;
   std::string run_id_;
   double timeout_s_;
+  double handshake_timeout_s_;
   std::string output_folder_;
   std::unique_ptr<ParticipantResponder> responder_;  // during exchange()
 };

@@ -14,8 +14,8 @@ namespace flexdie {
 namespace {
 
 std::string synopsisOf(const std::string& program) {
-  return "usage: " + program + " --scene FILE --connect ENDPOINT [--role ROLE]\n" +
-         std::string(8 + program.size(), ' ') + "[--run-id ID] [--timeout SECONDS]";
+  return "usage: " + program + " --scene FILE --connect ENDPOINT --run-id ID\n" +
+         std::string(8 + program.size(), ' ') + "[--role ROLE] [--timeout SECONDS]";
 }
 
 std::string usageOf(const std::string& program, const std::string& default_role) {
@@ -29,10 +29,12 @@ std::string usageOf(const std::string& program, const std::string& default_role)
          "  --role ROLE         this participant's role in the scene (" +
          role +
          ")\n"
-         "  --run-id ID         the run id sent in Hello; the coupler's must match\n"
-         "                      (default: the scene's name)\n"
+         "  --run-id ID         the run token sent in Hello, which the coupler prints\n"
+         "                      (required)\n"
          "  --timeout SECONDS   longest wait for each message from the coupler; 0\n"
-         "                      (default): wait as long as the coupler's process lives\n"
+         "                      (default): wait as long as the coupler's connection\n"
+         "                      stands; the Welcome is awaited up to the scene's\n"
+         "                      numerics.handshake_timeout_s\n"
          "  -h, --help          print this text and exit\n"
          "flexdie-coupler --launch passes --connect, --scene, --role and --run-id.";
 }
@@ -53,8 +55,11 @@ std::optional<std::map<std::string, std::string>> parseOptions(int argc, char** 
     if (i + 1 >= argc) throw UserError(key + " needs a value" + hint);
     options[key.substr(2)] = argv[++i];
   }
-  if (!options.count("scene") || !options.count("connect"))
-    throw UserError("--scene and --connect are required" + hint);
+  if (!options.count("scene") || !options.count("connect") || !options.count("run-id"))
+    throw UserError(
+        "--scene, --connect and --run-id are required (the coupler prints its run id "
+        "when it starts; --launch passes it)" +
+        hint);
   return options;
 }
 
@@ -95,8 +100,8 @@ int runParticipantProcess(int argc, char** argv, const std::string& program,
                       "'" + (role.empty() ? " (pass --role)" : ""));
     auto participant = make(scene, role);
     ZmqChannel channel(options.at("connect"), role);
-    client = std::make_unique<ParticipantClient>(
-        channel, options.count("run-id") ? options.at("run-id") : scene.name, timeout);
+    client = std::make_unique<ParticipantClient>(channel, options.at("run-id"), timeout,
+                                                 scene.numerics.handshake_timeout_s);
     client->connect(*participant);
     client->exchange(*participant);
     client->close();

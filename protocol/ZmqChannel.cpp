@@ -1,8 +1,10 @@
 #include "protocol/ZmqChannel.hpp"
 
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <limits>
 #include <thread>
 
 #include "base/Error.hpp"
@@ -16,17 +18,25 @@ zmq::context_t& sharedZmqContext() {
 }
 
 // Socket monitor: records disconnections (with the file descriptor of the dropped link).
+// libzmq's I/O thread sends each event to the monitor with a blocking send: an event with no
+// reader (this object gone, its socket still closing) would stall the I/O thread, and with it
+// every socket of the context. So the monitoring stops before the reader closes.
 class ZmqMonitor {
  public:
-  ZmqMonitor(zmq::context_t& context, zmq::socket_t& socket, const std::string& name) {
+  ZmqMonitor(zmq::context_t& context, zmq::socket_t& socket, const std::string& name)
+      : monitored_(socket.handle()) {
     static int counter = 0;
-    const std::string address = "inproc://flexdie-monitor-" + name + "-" + std::to_string(++counter);
+    const std::string address =
+        "inproc://flexdie-monitor-" + name + "-" + std::to_string(++counter);
     if (zmq_socket_monitor(socket.handle(), address.c_str(),
                            ZMQ_EVENT_DISCONNECTED | ZMQ_EVENT_ACCEPTED | ZMQ_EVENT_CONNECTED) != 0)
       throw UserError("cannot monitor ZeroMQ socket: " + std::string(zmq_strerror(zmq_errno())));
     pair_ = zmq::socket_t(context, zmq::socket_type::pair);
     pair_.connect(address);
   }
+  ~ZmqMonitor() { zmq_socket_monitor(monitored_, nullptr, 0); }
+  ZmqMonitor(const ZmqMonitor&) = delete;
+  ZmqMonitor& operator=(const ZmqMonitor&) = delete;
   // Drains the pending events; returns the fds that disconnected. `connected` is set once any
   // connection was made.
   std::vector<int> poll(bool& connected) {
@@ -48,6 +58,7 @@ class ZmqMonitor {
   }
 
  private:
+  void* monitored_;  // outlives this object (declared before it in its owner)
   zmq::socket_t pair_;
 };
 
@@ -64,9 +75,22 @@ void pollFor(zmq::pollitem_t& item, int timeout_ms) {
 }
 
 void configure(zmq::socket_t& socket) {
-  socket.set(zmq::sockopt::linger, 2000);          // let the last messages leave on close
-  socket.set(zmq::sockopt::heartbeat_ivl, 1000);    // tcp: notice a silent host
+  socket.set(zmq::sockopt::linger, 2000);  // let the last messages leave on close
+  // Heartbeats (ZMTP PING/PONG, answered by the peer's I/O thread even while it computes): a
+  // connection silent for 5 s (a frozen or vanished host) drops, which the monitor reports.
+  socket.set(zmq::sockopt::heartbeat_ivl, 1000);
   socket.set(zmq::sockopt::heartbeat_timeout, 5000);
+  // No allocation beyond what protobuf can parse (2 GiB); the limits of docs/protocol.md,
+  // "Message size", are checked on receipt (Channel::receive).
+  socket.set(zmq::sockopt::maxmsgsize, std::int64_t{std::numeric_limits<std::int32_t>::max()});
+}
+
+// tcp://:PORT (no address) listens on the loopback interface only: a coupler is reachable from
+// other hosts only when an address is given (tcp://0.0.0.0:PORT, tcp://HOST:PORT).
+std::string listenAddress(const std::string& endpoint) {
+  const std::string bare = "tcp://:";
+  if (endpoint.rfind(bare, 0) == 0) return "tcp://127.0.0.1:" + endpoint.substr(bare.size());
+  return endpoint;
 }
 }  // namespace
 
@@ -116,7 +140,7 @@ ZmqRouterHub::ZmqRouterHub(const std::string& endpoint, zmq::context_t& context)
   socket_.set(zmq::sockopt::router_mandatory, true);
   monitor_ = std::make_unique<ZmqMonitor>(context, socket_, "hub");
   try {
-    socket_.bind(endpoint);
+    socket_.bind(listenAddress(endpoint));
   } catch (const zmq::error_t& e) {
     throw UserError("cannot bind the coupler endpoint '" + endpoint + "': " + e.what() +
                     " (is another coupler running on it?)");

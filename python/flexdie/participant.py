@@ -1,4 +1,4 @@
-"""The participant's side of the flexdie wire protocol (version 5), in Python.
+"""The participant's side of the flexdie wire protocol (version 6), in Python.
 
 docs/protocol.md is the contract; this module is one implementation of it, as small as
 CoSimIO's call set:
@@ -21,7 +21,7 @@ The participant's own messages pass the same checks before they leave.
 The builders (`dense`, `sparse`, `surface`, `geometry`, `condensed`, `step_limit`, `limits`,
 `committed`, `correction`) make the protobuf messages from numpy arrays, and `run()` wraps a
 participant's main function with the standard command line (`--connect ENDPOINT --scene FILE
---role ROLE [--run-id ID] [--timeout S]`), the scene file and the error handling: any
+--role ROLE --run-id ID [--timeout S]`), the scene file and the error handling: any
 exception sends Abort with a reason naming the role and the increment, and the process exits 1.
 
 A participant reads its own body from the scene with `body(scene, role, extension)`, e.g.
@@ -53,7 +53,7 @@ except ImportError as _missing:  # pragma: no cover - a set-up error, explained
         f"({_missing}): put the build's python/ folder on PYTHONPATH "
         f"(PYTHONPATH=<build>/python)") from None
 
-from . import PROTOCOL_VERSION  # 5: protocol/Version.hpp, docs/protocol.md
+from . import PROTOCOL_VERSION  # 6: protocol/Version.hpp, docs/protocol.md
 
 COUPLER = "coupler"
 POLL_SLICE_MS = 50          # as the C++ client: poll in slices, look at the monitor in between
@@ -822,9 +822,9 @@ def _seconds(text):
 
 def parse_command_line(argv=None, program=None, description=None):
     """The standard participant command line: --connect ENDPOINT --scene FILE --role ROLE
-    [--run-id ID] [--timeout S]. --help/-h prints the usage to stdout and exits 0 (argparse's
-    SystemExit). Returns an argparse.Namespace with connect, scene_file, role, run_id (None
-    when not given), timeout (0: none)."""
+    --run-id ID [--timeout S]. --help/-h prints the usage to stdout and exits 0 (argparse's
+    SystemExit). Returns an argparse.Namespace with connect, scene_file, role, run_id (the run
+    token the coupler printed or passed), timeout (0: none)."""
     parser = argparse.ArgumentParser(
         prog=program, description=description or "a flexdie participant (docs/protocol.md)",
         epilog="flexdie-coupler --launch passes --connect, --scene, --role and --run-id itself.")
@@ -834,9 +834,9 @@ def parse_command_line(argv=None, program=None, description=None):
                         help="the scene (text format of flexdie.scene.Scene, proto/scene.proto)")
     parser.add_argument("--role", required=True, metavar="ROLE",
                         help="this participant's role, one of the scene's participant blocks")
-    parser.add_argument("--run-id", default=None, metavar="ID",
-                        help="the run id sent in Hello; the coupler's must match (default: "
-                             "the scene's name)")
+    parser.add_argument("--run-id", required=True, metavar="ID",
+                        help="the run token sent in Hello, which the coupler prints when it "
+                             "starts (--launch passes it)")
     parser.add_argument("--timeout", type=_seconds, default=0.0, metavar="SECONDS",
                         help="longest wait for each message from the coupler; 0 (default): "
                              "wait as long as the coupler's connection stands")
@@ -847,7 +847,7 @@ def run(main, program=None, argv=None, description=None):
     """Runs a participant: parses the command line, reads the scene (the role must be one of its
     participants), makes the Client and calls main(client, options), where options has connect,
     scene_file, scene (the parsed scene_pb2.Scene; body() gives the participant's own block),
-    role, run_id (default the scene's name) and timeout; the client waits
+    role, run_id and timeout; the client waits
     for the Welcome up to the scene's numerics.handshake_timeout_s (default 30). Returns the exit
     status: 0 once main returns after Finish; 1 on any exception (after sending Abort with a
     reason naming the role and the increment, when the coupler was greeted), on an Abort from
@@ -871,8 +871,6 @@ def run(main, program=None, argv=None, description=None):
         if options.role not in [p.role for p in options.scene.participant]:
             raise Error(f"{options.scene_file}: the scene has no participant with role "
                         f"'{options.role}'")
-        if options.run_id is None:
-            options.run_id = options.scene.name
         handshake_timeout = value(options.scene.numerics, "handshake_timeout_s",
                                   DEFAULT_HANDSHAKE_TIMEOUT_S)
         client = Client(options.connect, options.role, options.run_id, options.timeout,

@@ -8,6 +8,7 @@
 import csv
 import json
 import os
+import re
 import socket
 import subprocess
 import tempfile
@@ -76,11 +77,16 @@ class DistributedMode(unittest.TestCase):
         coupler = subprocess.Popen([os.path.join(BIN, "flexdie-coupler"), "--scene", DEMO,
                                     "--endpoint", endpoint, "--output", out],
                                    stderr=subprocess.PIPE, text=True)
+        announcement = coupler.stderr.readline()  # the endpoint and the run id to start with
+        run_id = re.search(r"--run-id (\S+)", announcement).group(1)
+        self.assertRegex(run_id, r"^[0-9a-f]{32}$", "128 random bits in hexadecimal")
+        self.assertIn("--connect " + endpoint, announcement)
         left = subprocess.Popen([os.path.join(BIN, "flexdie-spring-chain"), "--connect", endpoint,
-                                 "--scene", DEMO, "--role", "left"])
+                                 "--scene", DEMO, "--role", "left", "--run-id", run_id])
         right = subprocess.Popen(["/usr/bin/python3",
                                   os.path.join(SOURCE, "tests", "fixtures", "spring_chain.py"),
-                                  "--connect", endpoint, "--scene", DEMO, "--role", "right"])
+                                  "--connect", endpoint, "--scene", DEMO, "--role", "right",
+                                  "--run-id", run_id])
         _, err = coupler.communicate(timeout=120)
         self.assertEqual(coupler.returncode, 0, err)
         self.assertEqual(left.wait(timeout=30), 0)

@@ -10,6 +10,7 @@
 
 #include "base/Error.hpp"
 #include "protocol/InprocChannel.hpp"
+#include "protocol/MessageSizeLimit.hpp"
 #include "protocol/Version.hpp"
 #include "protocol/WireConversion.hpp"
 #include "protocol/ZmqChannel.hpp"
@@ -57,9 +58,9 @@ struct ZmqTransport {
   static constexpr bool kNoticesDeath = Ipc;  // inproc:// has no connection to drop
   static Link connect() {
     static int counter = 0;
-    const std::string endpoint =
-        Ipc ? "ipc:///tmp/flexdie-test-" + std::to_string(getpid()) + "-" + std::to_string(++counter)
-            : "inproc://flexdie-test-" + std::to_string(++counter);
+    const std::string endpoint = Ipc ? "ipc:///tmp/flexdie-test-" + std::to_string(getpid()) + "-" +
+                                           std::to_string(++counter)
+                                     : "inproc://flexdie-test-" + std::to_string(++counter);
     Link link;
     link.hub = std::make_unique<ZmqRouterHub>(endpoint);
     link.participant = std::make_unique<ZmqChannel>(endpoint, "sheet");
@@ -272,11 +273,38 @@ TYPED_TEST(ChannelTest, GarbageBytesAreRejected) {
   EXPECT_THROW(link.coupler->receive(5.0), UserError);
 }
 
+// docs/protocol.md, "Message size": a message one byte over the limit of the peer's interface
+// is refused before it is parsed, naming the size and the limit; one of exactly the limit passes
+// the size check (and fails the parse: it is not an Envelope).
+TYPED_TEST(ChannelTest, OversizedMessagesAreRejectedNamingSizeAndLimit) {
+  Link link = TypeParam::connect();
+  const std::size_t limit = messageSizeLimit(link.coupler->peerShape());
+  link.participant->sendRaw(std::string(limit + 1, '\x01'));
+  try {
+    link.coupler->receive(5.0);
+    FAIL() << "accepted an oversized message";
+  } catch (const UserError& error) {
+    const std::string expected = "message from 'sheet' of " + std::to_string(limit + 1) +
+                                 " bytes exceeds the limit of " + std::to_string(limit) +
+                                 " bytes for its interface (n = 2, m = 3)";
+    EXPECT_NE(std::string(error.what()).find(expected), std::string::npos) << error.what();
+  }
+  link.participant->sendRaw(std::string(limit, '\x01'));
+  try {
+    link.coupler->receive(5.0);
+    FAIL() << "parsed garbage";
+  } catch (const UserError& error) {
+    EXPECT_NE(std::string(error.what()).find("is not a valid flexdie Envelope"), std::string::npos)
+        << error.what();
+  }
+}
+
 TYPED_TEST(ChannelTest, SilenceTimesOut) {
   Link link = TypeParam::connect();
   const auto start = std::chrono::steady_clock::now();
   EXPECT_THROW(link.coupler->receive(0.3), PeerLost);
-  const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double waited =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   EXPECT_GE(waited, 0.3);
   EXPECT_LT(waited, 2.0);
 }
@@ -287,8 +315,28 @@ TYPED_TEST(ChannelTest, ClosedPeerIsNoticedWithoutWaitingForATimeout) {
   link.participant.reset();
   const auto start = std::chrono::steady_clock::now();
   EXPECT_THROW(link.coupler->receive(0.0), PeerLost);  // 0 = wait while the peer lives
-  const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double waited =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   EXPECT_LT(waited, 5.0);
+}
+
+}  // namespace
+
+namespace {
+
+// libzmq's I/O thread sends each monitor event with a blocking send: a monitor whose reader
+// closed while its socket still had a connection to report (a peer that just left) stalled the
+// I/O thread, and every later connection of the process waited forever ("no connection on
+// ipc://..."). Each round closes the hub right after its peer, the moment the hub's monitor
+// reports the disconnection; afterwards a new link must still connect.
+TEST(ZmqMonitor, SocketsClosedRightAfterTheirPeerLeftLeaveTheContextWorking) {
+  for (int round = 0; round < 40; ++round) {
+    Link link = ZmqTransport<true>::connect();
+    link.participant.reset();
+    link.coupler.reset();
+    link.hub.reset();
+  }
+  EXPECT_NO_THROW(ZmqTransport<true>::connect());
 }
 
 }  // namespace

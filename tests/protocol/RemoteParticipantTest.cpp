@@ -91,17 +91,25 @@ void expectError(Collect collect, const std::vector<std::string>& expected) {
   }
 }
 
+// The run id is checked first (a wrong one is refused whatever the role) and never echoed.
 TEST(ParticipantAdmission, RefusesAnUnknownRoleAndAnotherRunIdWithAnAbort) {
   for (const auto& [role, run_id, refusal] :
        {std::tuple<std::string, std::string, std::string>{
             "die", "remote_test", "role 'die' is not a participant of scene 'remote_test'"},
-        {"sheet", "other", "run id 'other' differs from the coupler's 'remote_test'"}}) {
+        {"sheet", "other",
+         "run id 'other' is not this run's (start the participant with the --run-id the coupler "
+         "printed)"},
+        {"die", "other\x01", "run id 'other\\x01' is not this run's"}}) {
     auto [coupler_end, participant_end] = InprocChannel::makePair(role);
     participant_end->send(hello(role, run_id), 0);
     ParticipantAdmission admission(sheetOnly(), "remote_test", "/tmp/out");
-    EXPECT_EQ(admission.admit(std::move(coupler_end)), "handshake refused: " + refusal);
+    EXPECT_EQ(admission.admit(std::move(coupler_end)).rfind("handshake refused: " + refusal, 0),
+              0u);
     const wire::Envelope abort = participant_end->receive(5.0);
-    EXPECT_EQ(abort.abort().reason(), refusal);
+    EXPECT_EQ(abort.abort().reason().rfind(refusal, 0), 0u) << abort.abort().reason();
+    if (refusal.rfind("run id", 0) == 0)
+      EXPECT_EQ(abort.abort().reason().find("remote_test"), std::string::npos)
+          << "the refusal does not tell the coupler's run id";
     EXPECT_FALSE(admission.complete());
     EXPECT_EQ(admission.missingRoles(), std::vector<std::string>{"sheet"});
   }
@@ -213,8 +221,9 @@ TEST(RemoteParticipant, ACommittedWithoutTheNextAskedForIsFollowedByTheReason) {
   wire::Envelope limits;
   limits.mutable_limits();
   send(*a.participant, limits, 8);
-  expectError([&] { a.link->collectCondensed(); },
-              {"expected the next increment's Condensed (Committed.next) from 'sheet' at increment 8"});
+  expectError(
+      [&] { a.link->collectCondensed(); },
+      {"expected the next increment's Condensed (Committed.next) from 'sheet' at increment 8"});
 
   a.link->postCommit(8, order);
   a.participant->receive(5.0);

@@ -30,7 +30,7 @@ from flexdie.participant import Kind
 SOURCE = os.environ.get("FLEXDIE_SOURCE",
                         os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
 N, M = 2, 3  # interface DOFs and points of the test participant
-V = fp.PROTOCOL_VERSION  # 5
+V = fp.PROTOCOL_VERSION  # 6
 
 
 def test_geometry():
@@ -585,7 +585,8 @@ class SceneAndCommandLine(unittest.TestCase):
         err = io.StringIO()
         with redirect_stderr(err):
             status = fp.run(lambda client, options: None, "p.py",
-                            ["--connect", "ipc:///tmp/nothing", "--scene", path, "--role", "right"])
+                            ["--connect", "ipc:///tmp/nothing", "--scene", path, "--role", "right",
+                             "--run-id", "s"])
         self.assertEqual(status, 1)
         self.assertIn(f"p.py (right): error at increment 0: {path}: the scene has no participant "
                       "with role 'right'", err.getvalue())
@@ -622,7 +623,7 @@ class SceneAndCommandLine(unittest.TestCase):
         err = io.StringIO()
         with redirect_stderr(err):
             status = fp.run(main, "p.py", ["--connect", coupler.endpoint, "--scene", path,
-                                           "--role", "left"])
+                                           "--role", "left", "--run-id", "s"])
         coupler.join()
         self.assertEqual(status, 1)
         abort = coupler.received[-1]
@@ -649,7 +650,7 @@ class SceneAndCommandLine(unittest.TestCase):
         err = io.StringIO()
         with redirect_stderr(err):
             status = fp.run(main, "p.py", ["--connect", coupler.endpoint, "--scene", path,
-                                           "--role", "left"])
+                                           "--role", "left", "--run-id", "s"])
         coupler.join()
         self.assertEqual(status, 1)
         self.assertEqual([e.WhichOneof("body") for e in coupler.received], ["hello"])
