@@ -22,6 +22,17 @@ if(FLEXDIE_SANITIZE)
                       -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
+# ./flexdie fuzz: the libFuzzer harnesses of tests/fuzz/ (clang only, in build-fuzz/); every target
+# is instrumented for coverage and built with AddressSanitizer and UndefinedBehaviorSanitizer.
+option(FLEXDIE_FUZZ "Build the libFuzzer harnesses (clang)" OFF)
+if(FLEXDIE_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "FLEXDIE_FUZZ needs clang: configure with -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Protobuf REQUIRED)

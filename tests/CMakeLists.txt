@@ -1,6 +1,7 @@
 include(GoogleTest)
 add_subdirectory(base)
 add_subdirectory(protocol)
+add_subdirectory(fuzz)
 add_subdirectory(coupler)
 add_subdirectory(sheet_fem)
 add_subdirectory(die_efgm)
