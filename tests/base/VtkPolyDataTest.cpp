@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "base/Error.hpp"
+#include "tests/fixtures/TemporaryFolder.hpp"
 
 using namespace flexdie;
 
@@ -18,7 +19,7 @@ TEST(VtkPolyData, WritesPointsArraysAndAPolyline) {
   VtkPolyData vtk(x, VtkPolyData::Topology::Polyline);
   vtk.addScalar("thickness", Eigen::Vector3d(1.0, 0.9, 0.8));
   vtk.addVector("displacement", Eigen::Matrix2Xd::Ones(2, 3));
-  const std::string path = (std::filesystem::temp_directory_path() / "flexdie_vtk_test.vtp").string();
+  const std::string path = (test::temporaryFolder("flexdie_vtk_test") / "polyline.vtp").string();
   vtk.write(path);
   std::ifstream in(path);
   std::stringstream text;

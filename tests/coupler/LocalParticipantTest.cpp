@@ -15,6 +15,7 @@
 #include "protocol/SceneLoader.hpp"
 #include "protocol/SpringChainBlock.hpp"
 #include "tests/fixtures/SpringChain.hpp"
+#include "tests/fixtures/TemporaryFolder.hpp"
 
 namespace flexdie {
 namespace {
@@ -91,8 +92,7 @@ CommittedAnswer commitOne(ParticipantLink& link, long k, const CondensedSystem& 
 
 TEST(LocalParticipant, AFailureStopsTheRunNamingTheParticipantAndItsIncrement) {
   ChainThatBreaksIn2 chain;
-  const fs::path folder = fs::temp_directory_path() / "flexdie_local_participant_failure";
-  fs::create_directories(folder);
+  const fs::path folder = test::temporaryFolder("flexdie_local_participant_failure");
   LocalParticipant link("left", chain, folder, "test");
   link.postBegin(load(1));
   const CommittedAnswer first = commitOne(link, 1, link.collectCondensed());
@@ -115,9 +115,7 @@ TEST(LocalParticipant, AFailureStopsTheRunNamingTheParticipantAndItsIncrement) {
 
 TEST(LocalParticipant, AnAbortWithAnOutputTagWritesTheLastCommittedState) {
   SpringChain chain(left());
-  const fs::path folder = fs::temp_directory_path() / "flexdie_local_participant_stop";
-  fs::create_directories(folder);
-  fs::remove(folder / "left_stop.csv");
+  const fs::path folder = test::temporaryFolder("flexdie_local_participant_stop");
   LocalParticipant link("left", chain, folder, "test");
   link.postBegin(load(1));
   commitOne(link, 1, link.collectCondensed());

@@ -20,6 +20,7 @@
 #include "base/Error.hpp"
 #include "die_efgm/DieModel.hpp"
 #include "tests/die_efgm/DieTestScenes.hpp"
+#include "tests/fixtures/TemporaryFolder.hpp"
 
 namespace flexdie {
 namespace {
@@ -268,8 +269,7 @@ TEST(DieModel, SceneAInterfaceSummaryAndOutput) {
   EXPECT_LT(s.at("residual_norm"), 3 * first_residual);
   // Equilibrium of the whole die: piston force = force of the plate on the top (1 %).
   EXPECT_NEAR(s.at("piston_force"), s.at("die_top_force_z"), 0.01 * s.at("piston_force"));
-  const std::string folder = std::filesystem::temp_directory_path() / "flexdie_die_test";
-  std::filesystem::create_directories(folder);
+  const std::string folder = test::temporaryFolder("flexdie_die_test");
   die.writeOutput(OutputRequest{"h0.5", folder});
   std::ifstream in(folder + "/die_h0.5.csv");
   int lines = 0;
@@ -423,8 +423,7 @@ TEST(DieModel, OutputTakesEachNodesStressFromAPointOfItsOwnCell) {
   scene.die.meshfree.cell_intervals = 2;
   DieModel die = test::dieModel(scene);
   advance(die, 5, 0.2);
-  const std::string folder = std::filesystem::temp_directory_path() / "flexdie_die_cells2";
-  std::filesystem::create_directories(folder);
+  const std::string folder = test::temporaryFolder("flexdie_die_cells2");
   die.writeOutput(OutputRequest{"t", folder});
   std::ifstream in(folder + "/die_t.csv");
   std::string line;

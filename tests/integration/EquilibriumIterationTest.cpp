@@ -22,6 +22,7 @@
 #include "protocol/SpringChainBlock.hpp"
 #include "tests/fixtures/MonolithicSpringChains.hpp"
 #include "tests/fixtures/SpringChain.hpp"
+#include "tests/fixtures/TemporaryFolder.hpp"
 
 namespace flexdie {
 namespace {
@@ -106,8 +107,7 @@ ScriptedRun runScripted(long from, Script after, const std::string& folder,
         std::make_unique<ScriptedChain>(c, r.chains.empty() ? from : 1000000, after));
     participants.emplace_back(c.role, r.chains.back().get());
   }
-  const fs::path out = fs::temp_directory_path() / folder;
-  fs::create_directories(out);
+  const fs::path out = test::temporaryFolder(folder);
   EXPECT_EQ(runInProcess(scene, participants, transport, out), 50);
   std::ifstream in(out / "history.csv");
   std::string line, cell;
@@ -220,8 +220,7 @@ TEST_P(EquilibriumIteration, ANextIncrementThatCannotBeCondensedStopsAfterTheHis
       chains.push_back(std::make_unique<SpringChain>(c));
     participants.emplace_back(c.role, chains.back().get());
   }
-  const fs::path out = fs::temp_directory_path() / ("flexdie_condense_ahead_stops" + suffix());
-  fs::create_directories(out);
+  const fs::path out = test::temporaryFolder("flexdie_condense_ahead_stops" + suffix());
   try {
     runInProcess(scene, participants, GetParam(), out);
     FAIL() << "the run went on past a participant that could not condense";

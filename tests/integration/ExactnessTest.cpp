@@ -18,6 +18,7 @@
 #include "protocol/SceneLoader.hpp"
 #include "protocol/SpringChainBlock.hpp"
 #include "tests/fixtures/MonolithicSpringChains.hpp"
+#include "tests/fixtures/TemporaryFolder.hpp"
 
 using namespace flexdie;
 namespace fs = std::filesystem;
@@ -83,8 +84,7 @@ void expectInProcessMatches(InProcessTransport transport, const std::string& fol
     chains.push_back(std::make_unique<SpringChain>(c));
     participants.emplace_back(c.role, chains.back().get());
   }
-  const fs::path out = fs::temp_directory_path() / folder;
-  fs::create_directories(out);
+  const fs::path out = test::temporaryFolder(folder);
   EXPECT_EQ(runInProcess(ref.scene, participants, transport, out), 50);
   for (std::size_t i = 0; i < chains.size(); ++i) {
     const double difference =
@@ -122,8 +122,7 @@ TEST(Exactness, InProcessZmqIpcEqualsMonolithic) {
 
 TEST(Exactness, ThreeProcessesWithAPythonParticipantEqualMonolithic) {
   const auto& ref = reference();
-  const fs::path out = fs::temp_directory_path() / "flexdie_exact_processes";
-  fs::remove_all(out);
+  const fs::path out = test::temporaryFolder("flexdie_exact_processes");
   const std::string command = std::string(FLEXDIE_BINARY_DIR) + "/bin/flexdie-coupler --scene " +
                               kScene + " --launch --output " + out.string();
   ASSERT_EQ(std::system(command.c_str()), 0) << command;

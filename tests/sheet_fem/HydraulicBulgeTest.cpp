@@ -14,13 +14,17 @@
 #include <map>
 
 #include "SheetTestDriver.hpp"
+#include "tests/fixtures/TemporaryFolder.hpp"
 
 namespace flexdie {
 namespace {
 
-// Outputs go to the temporary folder, never into the source tree or the working directory.
-const std::string kOutput =
-    (std::filesystem::temp_directory_path() / "flexdie_sheet_test" / "al1060_hydraulic_bulge").string();
+// Outputs go to a temporary folder of this run, never into the source tree or the working
+// directory.
+const std::string& outputFolder() {
+  static const std::string folder = test::temporaryFolder("flexdie_sheet_bulge").string();
+  return folder;
+}
 
 constexpr double kA = 50, kT0 = 1.0, kK = 163.0, kN = 0.27, kEps0 = 0.0055;
 
@@ -51,7 +55,7 @@ test::DriverRun bulgeRun(double strain_limit, const std::string& folder = "") {
 }
 
 const test::DriverRun& defaultRun() {
-  static const test::DriverRun run = bulgeRun(0.002, kOutput);
+  static const test::DriverRun run = bulgeRun(0.002, outputFolder());
   return run;
 }
 
@@ -74,7 +78,7 @@ TEST(HydraulicBulge, ReachesThirtyLandingOnReportedHeights) {
               run.at_targets[9].at("residual_norm"), run.at_targets[20].at("residual_norm"),
               run.at_targets.back().at("residual_norm"));
   // Output at a reported height: header and one row per node, pole to clamp.
-  std::ifstream csv(kOutput + "/profile_h19.5.csv");
+  std::ifstream csv(outputFolder() + "/profile_h19.5.csv");
   ASSERT_TRUE(csv.good());
   std::string line;
   std::getline(csv, line);
