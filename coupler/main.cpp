@@ -24,9 +24,6 @@
 #include "protocol/SceneLoader.hpp"
 #include "protocol/ZmqChannel.hpp"
 
-#ifndef FLEXDIE_SOURCE_DIR
-#define FLEXDIE_SOURCE_DIR "."
-#endif
 // An installed coupler's data folder (Python modules, tools) relative to its own folder.
 #ifndef FLEXDIE_DATADIR_FROM_BIN
 #define FLEXDIE_DATADIR_FROM_BIN "../share/flexdie"
@@ -55,8 +52,8 @@ const char* const kOptions =
     "  --handshake-timeout SECONDS  longest wait for all participants to connect (default: the\n"
     "                               scene's numerics.handshake_timeout_s, 30)\n"
     "  -h, --help                   print this text and exit\n"
-    "In a participant's command, {bin} is this program's folder, {source} the source tree it\n"
-    "was built from and {python} /usr/bin/python3; no command: {bin}/flexdie-ROLE.";
+    "In a participant's command, {bin} is this program's folder, {scene} the scene file's\n"
+    "folder and {python} /usr/bin/python3; no command: {bin}/flexdie-ROLE.";
 const std::string kHint =
     std::string("\n") + kSynopsis + "\n(flexdie-coupler --help explains each option)";
 
@@ -80,9 +77,9 @@ std::optional<std::map<std::string, std::string>> parseOptions(int argc, char** 
   return options;
 }
 
-std::string substitute(std::string text, const std::string& bin) {
+std::string substitute(std::string text, const std::string& bin, const std::string& scene_folder) {
   const std::pair<std::string, std::string> keys[] = {
-      {"{bin}", bin}, {"{source}", FLEXDIE_SOURCE_DIR}, {"{python}", "/usr/bin/python3"}};
+      {"{bin}", bin}, {"{scene}", scene_folder}, {"{python}", "/usr/bin/python3"}};
   for (const auto& [key, value] : keys)
     for (auto at = text.find(key); at != std::string::npos; at = text.find(key))
       text.replace(at, key.size(), value);
@@ -90,16 +87,17 @@ std::string substitute(std::string text, const std::string& bin) {
 }
 
 // The participant's argv (proto/participant.proto, Participant.command): {bin}/flexdie-<role>
-// without a command; {bin}, {source} and {python} replaced; a program path with a '/' that is not
+// without a command; {bin}, {scene} and {python} replaced; a program path with a '/' that is not
 // absolute taken relative to the scene file's folder (a bare name is looked up in PATH).
 std::vector<std::string> commandOf(const ParticipantLaunch& p, const std::string& bin,
                                    const std::string& scene_file) {
+  const fs::path scene_folder = fs::absolute(scene_file).parent_path().lexically_normal();
   std::vector<std::string> argv;
   if (p.command.empty()) argv.push_back(bin + "/flexdie-" + p.role);
-  for (const auto& a : p.command) argv.push_back(substitute(a, bin));
+  for (const auto& a : p.command) argv.push_back(substitute(a, bin, scene_folder.string()));
   const fs::path program = argv.front();
   if (program.is_relative() && argv.front().find('/') != std::string::npos)
-    argv.front() = (fs::absolute(scene_file).parent_path() / program).lexically_normal().string();
+    argv.front() = (scene_folder / program).lexically_normal().string();
   return argv;
 }
 
@@ -109,9 +107,10 @@ std::string defaultEndpoint(const std::string& folder) {
   return "ipc:///tmp/flexdie-" + std::to_string(getpid()) + ".ipc";
 }
 
-// Where the Python modules (PYTHONPATH of launched participants) and tools are: an installed
-// coupler (PREFIX/bin) has both in PREFIX/share/flexdie; one in a build tree has the modules in
-// the build's python/ and the tools in the source tree.
+// Where the Python modules (PYTHONPATH of launched participants) and tools are, found from the
+// coupler's own folder: an installed coupler (PREFIX/bin) has both in PREFIX/share/flexdie; one
+// in a build tree (BUILD/bin) has the tools in BUILD/share/flexdie, laid out the same way, and
+// the modules in BUILD/python.
 struct DataPaths {
   fs::path python;
   fs::path report;  // tools/flexdie_report.py
@@ -119,11 +118,7 @@ struct DataPaths {
 
 DataPaths dataPaths(const fs::path& bin) {
   const fs::path data = bin / FLEXDIE_DATADIR_FROM_BIN;
-  const fs::path installed_report = data / "tools" / "flexdie_report.py";
-  DataPaths paths{bin.parent_path() / "python",
-                  fs::exists(installed_report)
-                      ? installed_report
-                      : fs::path(FLEXDIE_SOURCE_DIR) / "tools" / "flexdie_report.py"};
+  DataPaths paths{bin.parent_path() / "python", data / "tools" / "flexdie_report.py"};
   if (fs::exists(data / "python" / "coupling_pb2.py")) paths.python = data / "python";
   return paths;
 }

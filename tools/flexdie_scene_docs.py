@@ -640,7 +640,7 @@ own type. The body types are extensions of `flexdie.scene.Participant`, each dec
 participant {{ role: "die" [flexdie.die.die] {{ radius: 50.0 height: 40.0 ... }} }}
 participant {{
   role: "right"
-  command: ["{{python}}", "{{source}}/tests/fixtures/spring_chain.py"]
+  command: ["{{python}}", "{{scene}}/../tests/fixtures/spring_chain.py"]
   [flexdie.stand_in.spring_chain] {{ nodes: 6 x0: 12.0 spacing: -1.0 }}
 }}
 ```
