@@ -13,7 +13,6 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
-add_compile_options(-Wall -Wextra)
 # ./flexdie test --sanitize: AddressSanitizer (with leak detection) and UndefinedBehaviorSanitizer
 # on every target of this tree; the Debian libraries it links stay uninstrumented.
 option(FLEXDIE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
@@ -26,8 +25,6 @@ endif()
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Protobuf REQUIRED)
 find_package(cppzmq REQUIRED)
-find_package(GTest REQUIRED)
-find_package(benchmark QUIET)
 find_package(Threads REQUIRED)
 find_package(LAPACK REQUIRED)  # Debian liblapack-dev: OpenBLAS's LAPACK once libopenblas0-serial is in
 
@@ -43,6 +40,12 @@ target_link_libraries(SuiteSparse::SuiteSparse INTERFACE ${SUITESPARSE_LIBRARIES
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 
+# flexdie::warnings: the warnings each target of this tree compiles with (linked PRIVATE as
+# $<BUILD_INTERFACE:flexdie::warnings>, so that the installed package does not carry them).
+add_library(flexdie_warnings INTERFACE)
+add_library(flexdie::warnings ALIAS flexdie_warnings)
+target_compile_options(flexdie_warnings INTERFACE -Wall -Wextra)
+
 # Install layout (docs/package.md); the rules themselves are in cmake/flexdieInstall.cmake.
 include(GNUInstallDirs)
 set(FLEXDIE_INSTALL_INCLUDEDIR ${CMAKE_INSTALL_INCLUDEDIR}/flexdie)
@@ -57,9 +60,16 @@ add_subdirectory(coupler)
 add_subdirectory(sheet_fem)
 add_subdirectory(die_efgm)
 
+# The stand-in participants (flexdie-spring-chain is installed; the integration tests run them).
+add_subdirectory(tests/fixtures)
+
+# Testing only: GoogleTest, Google Benchmark (optional) and a Python 3 that imports the modules
+# of the Python tests (cmake/flexdiePython.cmake; -DPython3_EXECUTABLE=... to choose one).
 include(CTest)
 if(BUILD_TESTING)
+  find_package(GTest REQUIRED)
+  find_package(benchmark QUIET)
+  include(cmake/flexdiePython.cmake)
   add_subdirectory(tests)
 endif()
-add_subdirectory(tests/fixtures)
 include(cmake/flexdieInstall.cmake)

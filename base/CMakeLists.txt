@@ -14,4 +14,5 @@ set_target_properties(flexdie_base PROPERTIES EXPORT_NAME base)  # flexdie::base
 target_include_directories(flexdie_base PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
                                                $<INSTALL_INTERFACE:${FLEXDIE_INSTALL_INCLUDEDIR}>)
 target_compile_features(flexdie_base PUBLIC cxx_std_20)
-target_link_libraries(flexdie_base PUBLIC Eigen3::Eigen SuiteSparse::SuiteSparse LAPACK::LAPACK)
+target_link_libraries(flexdie_base PUBLIC Eigen3::Eigen SuiteSparse::SuiteSparse LAPACK::LAPACK
+                                    PRIVATE $<BUILD_INTERFACE:flexdie::warnings>)

@@ -11,8 +11,10 @@ add_library(flexdie_die_efgm
   MooneyRivlin.cpp
   NodeCloud.cpp
 )
-target_link_libraries(flexdie_die_efgm PUBLIC flexdie_base)
+add_library(flexdie::die_efgm ALIAS flexdie_die_efgm)
+target_include_directories(flexdie_die_efgm PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(flexdie_die_efgm PUBLIC flexdie::base PRIVATE flexdie::warnings)
 
 # The flexdie-die executable (main.cpp, written with the protocol library).
 add_executable(flexdie-die main.cpp)
-target_link_libraries(flexdie-die PRIVATE flexdie_die_efgm flexdie_protocol)
+target_link_libraries(flexdie-die PRIVATE flexdie::die_efgm flexdie::protocol flexdie::warnings)

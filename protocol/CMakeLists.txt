@@ -24,7 +24,8 @@ add_library(flexdie::protocol ALIAS flexdie_protocol)
 set_target_properties(flexdie_protocol PROPERTIES EXPORT_NAME protocol)  # flexdie::protocol
 target_include_directories(flexdie_protocol PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
                                                    $<INSTALL_INTERFACE:${FLEXDIE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(flexdie_protocol PUBLIC flexdie_base flexdie_proto cppzmq Threads::Threads)
+target_link_libraries(flexdie_protocol PUBLIC flexdie::base flexdie::proto cppzmq Threads::Threads
+                                        PRIVATE $<BUILD_INTERFACE:flexdie::warnings>)
 
 # Python bindings of the wire schema, the scene schema and the bodies, for participants written in
 # Python.

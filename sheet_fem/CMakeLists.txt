@@ -9,10 +9,12 @@ add_library(flexdie_sheet_fem
   SheetModel.cpp
   SwiftHardening.cpp
 )
-target_link_libraries(flexdie_sheet_fem PUBLIC flexdie_base)
+add_library(flexdie::sheet_fem ALIAS flexdie_sheet_fem)
+target_include_directories(flexdie_sheet_fem PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(flexdie_sheet_fem PUBLIC flexdie::base PRIVATE flexdie::warnings)
 
 # The flexdie-sheet executable (main.cpp, written with the protocol library).
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp AND TARGET flexdie_protocol)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp AND TARGET flexdie::protocol)
   add_executable(flexdie-sheet main.cpp)
-  target_link_libraries(flexdie-sheet PRIVATE flexdie_sheet_fem flexdie_protocol)
+  target_link_libraries(flexdie-sheet PRIVATE flexdie::sheet_fem flexdie::protocol flexdie::warnings)
 endif()

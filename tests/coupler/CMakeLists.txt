@@ -2,7 +2,8 @@ add_executable(test_coupler InterfaceSystemTest.cpp LocalParticipantTest.cpp
                             NodeToSegmentContactTest.cpp OutOfBalanceMonitorTest.cpp
                             ProcessLauncherTest.cpp RMinimumControlTest.cpp)
 target_compile_definitions(test_coupler PRIVATE FLEXDIE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(test_coupler PRIVATE flexdie_coupler flexdie_fixtures GTest::gtest_main)
+target_link_libraries(test_coupler PRIVATE flexdie::coupler flexdie::fixtures flexdie::warnings
+                                           GTest::gtest_main)
 gtest_discover_tests(test_coupler PROPERTIES LABELS unit)
 
 # The coupling scheme does not see the wire format: no file of coupler/ includes a generated
@@ -10,3 +11,4 @@ gtest_discover_tests(test_coupler PROPERTIES LABELS unit)
 # include path; this covers main.cpp and InProcessRun.cpp too).
 add_test(NAME coupler.no_wire_format
          COMMAND /bin/sh -c "! grep -nE '[.]pb[.]h|wire::|google/protobuf' ${PROJECT_SOURCE_DIR}/coupler/*")
+set_tests_properties(coupler.no_wire_format PROPERTIES LABELS unit)

@@ -9,12 +9,12 @@ add_executable(test_die_efgm
   MlsShapeFunctionsTest.cpp
   RigidRotationTest.cpp
 )
-target_link_libraries(test_die_efgm PRIVATE flexdie_die_efgm GTest::gtest_main)
+target_link_libraries(test_die_efgm PRIVATE flexdie::die_efgm flexdie::warnings GTest::gtest_main)
 gtest_discover_tests(test_die_efgm TEST_PREFIX "die." DISCOVERY_TIMEOUT 30 PROPERTIES LABELS unit)
 
 if(TARGET benchmark::benchmark)
   add_executable(bench_die_efgm DieBenchmark.cpp)
-  target_link_libraries(bench_die_efgm PRIVATE flexdie_die_efgm flexdie_protocol benchmark::benchmark
+  target_link_libraries(bench_die_efgm PRIVATE flexdie::die_efgm flexdie::protocol flexdie::warnings benchmark::benchmark
     SuiteSparse::SuiteSparse)
   target_compile_definitions(bench_die_efgm PRIVATE FLEXDIE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()

@@ -10,6 +10,7 @@ import json
 import os
 import socket
 import subprocess
+import sys
 import tempfile
 import unittest
 
@@ -78,7 +79,7 @@ class DistributedMode(unittest.TestCase):
                                    stderr=subprocess.PIPE, text=True)
         left = subprocess.Popen([os.path.join(BIN, "flexdie-spring-chain"), "--connect", endpoint,
                                  "--scene", DEMO, "--role", "left"])
-        right = subprocess.Popen(["/usr/bin/python3",
+        right = subprocess.Popen([sys.executable,
                                   os.path.join(SOURCE, "tests", "fixtures", "spring_chain.py"),
                                   "--connect", endpoint, "--scene", DEMO, "--role", "right"])
         _, err = coupler.communicate(timeout=120)

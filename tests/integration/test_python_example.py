@@ -20,6 +20,7 @@ import re
 import shutil
 import stat
 import subprocess
+import sys
 import tempfile
 import unittest
 
@@ -139,7 +140,7 @@ class MinimalParticipant(unittest.TestCase):
                                     "verbatim")
 
     def test_help(self):
-        run = subprocess.run(["/usr/bin/python3", EXAMPLE, "--help"], capture_output=True,
+        run = subprocess.run([sys.executable, EXAMPLE, "--help"], capture_output=True,
                              text=True, timeout=60)
         self.assertEqual(run.returncode, 0, run.stderr)
         self.assertIn("usage: minimal_participant.py", run.stdout)

@@ -1,10 +1,10 @@
 add_executable(test_protocol ChannelTest.cpp RemoteParticipantTest.cpp SceneLoaderTest.cpp)
 target_compile_definitions(test_protocol PRIVATE FLEXDIE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(test_protocol PRIVATE flexdie_protocol GTest::gtest_main)
+target_link_libraries(test_protocol PRIVATE flexdie::protocol flexdie::warnings GTest::gtest_main)
 gtest_discover_tests(test_protocol PROPERTIES LABELS unit)
 
 # The Python participant client (python/flexdie) against a fake coupler.
 add_test(NAME protocol.python_client
-         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_python_client.py -v)
-set_tests_properties(protocol.python_client PROPERTIES TIMEOUT 120
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_python_client.py -v)
+set_tests_properties(protocol.python_client PROPERTIES LABELS unit TIMEOUT 120
   ENVIRONMENT "FLEXDIE_SOURCE=${PROJECT_SOURCE_DIR};PYTHONPATH=${PROJECT_BINARY_DIR}/python")
