@@ -127,7 +127,7 @@ class DeadCoupler(unittest.TestCase):
         participants = {
             "left": subprocess.Popen([os.path.join(BIN, "flexdie-spring-chain"), "--role", "left",
                                       *common], stderr=subprocess.PIPE, text=True),
-            "right": subprocess.Popen(["/usr/bin/python3", os.path.join(
+            "right": subprocess.Popen([sys.executable, os.path.join(
                 os.environ["FLEXDIE_SOURCE"], "tests", "fixtures", "spring_chain.py"),
                 "--role", "right", *common], stderr=subprocess.PIPE, text=True)}
         history = os.path.join(out, "history.csv")
@@ -182,7 +182,7 @@ class DeadCoupler(unittest.TestCase):
         participants = [
             subprocess.Popen([os.path.join(BIN, "flexdie-spring-chain"), "--role", "left",
                               *common], stderr=subprocess.PIPE, text=True),
-            subprocess.Popen(["/usr/bin/python3", os.path.join(
+            subprocess.Popen([sys.executable, os.path.join(
                 os.environ["FLEXDIE_SOURCE"], "tests", "fixtures", "spring_chain.py"),
                 "--role", "right", *common], stderr=subprocess.PIPE, text=True)]
         try:
@@ -429,7 +429,7 @@ class Strangers(unittest.TestCase):
         left = subprocess.Popen([os.path.join(BIN, "flexdie-spring-chain"), "--role", "left",
                                  *common])
         self.intrude(endpoint, "during")
-        right = subprocess.Popen(["/usr/bin/python3", os.path.join(
+        right = subprocess.Popen([sys.executable, os.path.join(
             os.environ["FLEXDIE_SOURCE"], "tests", "fixtures", "spring_chain.py"),
             "--role", "right", *common])
         history = os.path.join(out, "history.csv")

@@ -11,6 +11,7 @@ import os
 import re
 import socket
 import subprocess
+import sys
 import tempfile
 import unittest
 
@@ -83,7 +84,7 @@ class DistributedMode(unittest.TestCase):
         self.assertIn("--connect " + endpoint, announcement)
         left = subprocess.Popen([os.path.join(BIN, "flexdie-spring-chain"), "--connect", endpoint,
                                  "--scene", DEMO, "--role", "left", "--run-id", run_id])
-        right = subprocess.Popen(["/usr/bin/python3",
+        right = subprocess.Popen([sys.executable,
                                   os.path.join(SOURCE, "tests", "fixtures", "spring_chain.py"),
                                   "--connect", endpoint, "--scene", DEMO, "--role", "right",
                                   "--run-id", run_id])
