@@ -48,19 +48,19 @@ struct Surface {
 // Interface points in current coordinates and the sparse map G from interface DOF increments to
 // point displacement increments: d = G x, with rows 2p (r) and 2p+1 (z) for point p.
 struct InterfaceGeometry {
-  Eigen::Matrix2Xd points;          // 2 x m, current coordinates [mm]
-  Eigen::SparseMatrix<double> G;    // (2 m) x n
+  Eigen::Matrix2Xd points;        // 2 x m, current coordinates [mm]
+  Eigen::SparseMatrix<double> G;  // (2 m) x n
   std::vector<Surface> surfaces;
   std::vector<std::string> dof_names;  // n labels, e.g. "node 3 u_r" (diagnostics only)
 };
 
 // The trial load of one increment, the same for every participant.
 struct IncrementLoad {
-  long increment = 0;            // 1-based index of the increment being computed
-  double stroke_increment = 0;   // trial piston stroke increment [mm]
-  double pressure_increment = 0; // trial fluid pressure increment [MPa] (pressure-driven scenes)
-  double control_increment = 0;  // trial increment of a participant's own control variable
-                                 // (e.g. pole rise for a volume/rise-controlled bulge) [mm]
+  long increment = 0;             // 1-based index of the increment being computed
+  double stroke_increment = 0;    // trial piston stroke increment [mm]
+  double pressure_increment = 0;  // trial fluid pressure increment [MPa] (pressure-driven scenes)
+  double control_increment = 0;   // trial increment of a participant's own control variable
+                                  // (e.g. pole rise for a volume/rise-controlled bulge) [mm]
   // The residual-force correction adds R / residual_step_fraction (R: the participant's own
   // out-of-balance force at the committed state) to the trial right-hand side; set by the
   // coupler, in [0.02, 1] (base/ResidualForceCorrection.hpp).
@@ -79,9 +79,9 @@ struct CondensedSystem {
 
 // One step limit r: the fraction of the trial increment at which something just happens.
 struct StepLimit {
-  double value = 1.0;            // > 0; the coupler takes r_min = min(1, all values)
-  std::string kind;              // "r1", "r2", "r3", ... (see docs/protocol.md)
-  std::string where;             // human-readable place, e.g. "element 12, layer 3"
+  double value = 1.0;  // > 0; the coupler takes r_min = min(1, all values)
+  std::string kind;    // "r1", "r2", "r3", ... (see docs/protocol.md)
+  std::string where;   // human-readable place, e.g. "element 12, layer 3"
   Eigen::Vector2d location = Eigen::Vector2d::Zero();  // (r, z) of that place [mm]
 };
 
@@ -108,8 +108,8 @@ using Summary = std::map<std::string, double>;
 
 // An output the coupler asks for after a commit (e.g. a profile at a reported bulge height).
 struct OutputRequest {
-  std::string tag;               // e.g. "h19.5"
-  std::string folder;            // output folder of the run
+  std::string tag;     // e.g. "h19.5"
+  std::string folder;  // output folder of the run
 };
 
 class CoupledParticipant {

@@ -29,7 +29,7 @@ struct CommitOrder {
   std::vector<std::string> output_tags;  // outputs to write after committing (none when iterating)
   Eigen::VectorXd contact_forces;        // 2 m total contact forces [N]; empty: no contact
   bool equilibrium_iteration = false;
-  std::optional<IncrementLoad> next;     // the run goes on: condense increment k + 1 at once
+  std::optional<IncrementLoad> next;  // the run goes on: condense increment k + 1 at once
 };
 
 // One equilibrium correction, applied in full. `last`: no correction follows, the answer carries

@@ -32,7 +32,7 @@ class InternalError : public std::logic_error {
 
 }  // namespace flexdie
 
-#define FLEXDIE_ASSERT(condition, message)                                      \
-  do {                                                                          \
+#define FLEXDIE_ASSERT(condition, message)                                                 \
+  do {                                                                                     \
     if (!(condition)) ::flexdie::failInvariant(#condition, __FILE__, __LINE__, (message)); \
   } while (false)

@@ -10,7 +10,7 @@
 namespace flexdie {
 
 struct ProcessRecord {
-  std::string role;      // "coupler", "sheet", "die", ...
+  std::string role;  // "coupler", "sheet", "die", ...
   std::string software;
   double wall_time_s = 0;  // coupler: whole run; participant: sum of its phases
   // Seconds per phase, summed over the run (proto/run_record.proto names them).

@@ -39,16 +39,16 @@ struct RigidToolParameters {
 
 // A contact pair: slave points of one surface against master segments of another.
 struct ContactPairParameters {
-  std::string slave;   // "<role>.<surface>", e.g. "die.top"
-  std::string master;  // "<role>.<surface>" or "<rigid tool name>"
-  double friction = 0; // Coulomb mu, [0, 2]
+  std::string slave;    // "<role>.<surface>", e.g. "die.top"
+  std::string master;   // "<role>.<surface>" or "<rigid tool name>"
+  double friction = 0;  // Coulomb mu, [0, 2]
 };
 
 // The stand-in "contact": linear springs between the i-th points of two surfaces.
 struct LinearTieParameters {
-  std::string first;   // "<role>.<surface>"
+  std::string first;  // "<role>.<surface>"
   std::string second;
-  double stiffness = 0; // [N/mm], (0, inf)
+  double stiffness = 0;  // [N/mm], (0, inf)
 };
 
 enum class LoadControl { Stroke, Pressure, PoleRise };
@@ -66,14 +66,14 @@ struct EndCondition {
 };
 
 struct NumericsParameters {
-  double normal_penalty_factor = 300;    // beta_n relative to the condensed stiffness scale
-  double tangential_penalty_factor = 300; // beta_t relative likewise
-  double min_step_fraction = 1e-6;       // r_min below this after a state switch: error
+  double normal_penalty_factor = 300;      // beta_n relative to the condensed stiffness scale
+  double tangential_penalty_factor = 300;  // beta_t relative likewise
+  double min_step_fraction = 1e-6;         // r_min below this after a state switch: error
   // A contact penetration above this times the pair's thickness (the smaller positive
   // Surface::thickness of its two surfaces, a sheet's t0): error; none for bulk bodies only.
   double max_penetration_fraction = 0.01;
-  double handshake_timeout_s = 30;       // waiting for participants to connect [s]
-  double reply_timeout_s = 0;            // waiting for one reply; 0 = wait while the peer lives
+  double handshake_timeout_s = 30;  // waiting for participants to connect [s]
+  double reply_timeout_s = 0;       // waiting for one reply; 0 = wait while the peer lives
   // Equilibrium iterations after each commit (Coupler::iterateEquilibrium): the out-of-balance
   // force of the committed state condensed (the sheet's tangent assembled again, the die's
   // factorisation reused), solved on the interface and applied in full; all undone unless the
@@ -84,7 +84,7 @@ struct NumericsParameters {
 };
 
 struct OutputParameters {
-  std::string folder;        // default "out/<scene name>"
+  std::string folder;  // default "out/<scene name>"
   bool vtk = false;
   bool plots = false;
   bool coupling_study = false;  // condition estimate of the interface matrix in history.csv
@@ -99,7 +99,7 @@ struct ParticipantLaunch {
 struct SceneParameters {
   std::string name;
   std::string description;
-  std::string source_file;   // the scene file it was read from
+  std::string source_file;  // the scene file it was read from
   std::vector<RigidToolParameters> rigid_tools;
   std::vector<ContactPairParameters> contacts;
   std::vector<LinearTieParameters> ties;

@@ -33,9 +33,9 @@ struct ElastoplasticMaterial {
 };
 
 enum class FollowerPressureControl {
-  None,        // no fluid pressure
-  Pressure,    // the pressure grows by the trial pressure increment
-  PoleRise,    // the pole rise grows by the trial control increment, the pressure is an unknown
+  None,      // no fluid pressure
+  Pressure,  // the pressure grows by the trial pressure increment
+  PoleRise,  // the pole rise grows by the trial control increment, the pressure is an unknown
 };
 
 struct SheetParameters {
@@ -47,14 +47,14 @@ struct SheetParameters {
     double value_per_stroke = 1;  // [mm/mm] or [rad/mm]
   };
 
-  double blank_radius = 0;       // [mm], (0, inf)
-  double thickness = 0;          // initial thickness t0 [mm], (0, blank_radius)
-  double mid_surface_z = 0;      // initial z of the mid-surface [mm]
-  int elements = 0;              // 2-node elements, uniform, [1, 100000]
-  int thickness_points = 5;      // integration points through the thickness, [5, 15]
+  double blank_radius = 0;   // [mm], (0, inf)
+  double thickness = 0;      // initial thickness t0 [mm], (0, blank_radius)
+  double mid_surface_z = 0;  // initial z of the mid-surface [mm]
+  int elements = 0;          // 2-node elements, uniform, [1, 100000]
+  int thickness_points = 5;  // integration points through the thickness, [5, 15]
   ElastoplasticMaterial material;
-  bool clamped_edge = true;      // u_r = u_z = rotation = 0 at r = blank_radius
-  bool symmetry_axis = true;     // u_r = rotation = 0 at r = 0
+  bool clamped_edge = true;   // u_r = u_z = rotation = 0 at r = blank_radius
+  bool symmetry_axis = true;  // u_r = rotation = 0 at r = 0
   // Follower fluid pressure on the bottom face (pushes the sheet up, +z initially).
   FollowerPressureControl pressure_control = FollowerPressureControl::None;
   // Contact-capable faces, declared as interface surfaces "<role>.bottom" / "<role>.top" with
@@ -62,8 +62,8 @@ struct SheetParameters {
   bool bottom_face_contact = false;
   bool top_face_contact = false;
   // Step-limit values (R-minimum, paper section 3.3).
-  double strain_increment_limit = 0.002;       // r2, [1e-6, 0.1]
-  double rotation_increment_limit_deg = 0.5;   // r3 [degree], [1e-3, 10]
+  double strain_increment_limit = 0.002;      // r2, [1e-6, 0.1]
+  double rotation_increment_limit_deg = 0.5;  // r3 [degree], [1e-3, 10]
   // r1 is reported as at least this fraction of the trial, [0, 0.1]; 0 (default) is the paper's
   // exact landing on the yield surface. The stress update splits a point that yields inside the
   // step exactly anyway; only the tangent is elastic for the rest of the step.

@@ -37,8 +37,7 @@ Coupler::Coupler(SceneParameters scene, CouplerOptions options)
       options_(std::move(options)),
       statistics_(scene_.participants.size()),
       progress_(options_.progress, scene_.name) {
-  if (!scene_.contacts.empty())
-    contact_ = std::make_unique<NodeToSegmentContact>(scene_);
+  if (!scene_.contacts.empty()) contact_ = std::make_unique<NodeToSegmentContact>(scene_);
   std::filesystem::create_directories(options_.output_folder);
   std::vector<std::string> roles;
   for (const auto& p : scene_.participants) roles.push_back(p.role);
@@ -72,8 +71,9 @@ long Coupler::run() {
       throw NumericalBreakdown("the run did not reach its end condition within max_increments = " +
                                std::to_string(scene_.end.max_increments) + " increments");
     if (stop_signal_)
-      throw UserError("interrupted by signal " + std::to_string(stop_signal_) + " after increment " +
-                      std::to_string(increment_) + " (history.csv and run.json keep the run so far)");
+      throw UserError("interrupted by signal " + std::to_string(stop_signal_) +
+                      " after increment " + std::to_string(increment_) +
+                      " (history.csv and run.json keep the run so far)");
     ++increment_;
     step(control, ends);
   }
@@ -86,9 +86,15 @@ IncrementLoad Coupler::trialLoad(long increment) const {
   load.increment = increment;
   const double trial = scene_.loading.trial_increment;
   switch (scene_.loading.control) {
-    case LoadControl::Stroke: load.stroke_increment = trial; break;
-    case LoadControl::Pressure: load.pressure_increment = trial; break;
-    case LoadControl::PoleRise: load.control_increment = trial; break;
+    case LoadControl::Stroke:
+      load.stroke_increment = trial;
+      break;
+    case LoadControl::Pressure:
+      load.pressure_increment = trial;
+      break;
+    case LoadControl::PoleRise:
+      load.control_increment = trial;
+      break;
   }
   load.residual_step_fraction = residualStepFraction(last_r_min_);
   return load;
@@ -171,7 +177,8 @@ InterfaceSolution Coupler::solveTrial(const InterfaceSystem& system,
       c.f += cc.f;
       c.symmetric = c.symmetric && cc.symmetric;
     }
-    solution = system.solve(c, "increment " + std::to_string(increment_), scene_.output.coupling_study);
+    solution =
+        system.solve(c, "increment " + std::to_string(increment_), scene_.output.coupling_study);
     used = std::move(c);
     if (!contact_ || contact_->evaluate(solution.point_displacements) == 0) return solution;
     if (pass >= 100)
@@ -266,7 +273,8 @@ void Coupler::recordIncrement(const StepDecision& decision, const EquilibriumIte
   merged_["seconds.coupler_waiting"] = traffic.seconds_waiting;
   if (contact_)
     for (const auto& [name, value] : contact_->summary()) merged_[name] = value;
-  for (const auto& [role, value] : interface_mismatch_) merged_["interface_mismatch." + role] = value;
+  for (const auto& [role, value] : interface_mismatch_)
+    merged_["interface_mismatch." + role] = value;
   for (const auto& tag : decision.output_tags) paraview_->add(paraviewTime(), peerRoles(), tag);
   statistics_.countControlling(decision.controlling_kind);
   history_->write(increment_, merged_, decision.r_min, decision.controlling);
@@ -302,7 +310,8 @@ Coupler::InterfaceMismatch Coupler::addInterfaceMismatch(std::vector<CondensedSy
   if (!interface_forces_) return mismatch;
   for (std::size_t i = 0; i < blocks.size(); ++i) {
     mismatch.own_g.push_back(blocks[i].g);
-    const InterfaceForceCorrection::Mismatch m = interface_forces_->mismatch(i, blocks[i].geometry.G);
+    const InterfaceForceCorrection::Mismatch m =
+        interface_forces_->mismatch(i, blocks[i].geometry.G);
     mismatch.added.push_back(m.delta / residual_step_fraction);
     blocks[i].g += mismatch.added.back();
     if (record) interface_mismatch_[peers_[i]->role()] = m.relative;
@@ -437,8 +446,8 @@ Coupler::EquilibriumIteration Coupler::iterateEquilibrium(const InterfaceSystem&
     std::vector<Eigen::VectorXd> contact_forces;
     const InterfaceSolution solution =
         solveCorrection(correction, mismatch.own_g, contribution, contact_forces);
-    const InterfaceSolve observed{true, increment_, correction, contribution, solution,
-                                  mismatch.added};
+    const InterfaceSolve observed{true,         increment_, correction,
+                                  contribution, solution,   mismatch.added};
     if (observer_) observer_->solved(observed);
     postCorrections(contact_forces, solution, last, next);
     residual = collectCorrections(blocks, out.diverged, last && next ? &committed : nullptr);

@@ -152,7 +152,7 @@ class Coupler {
   // contact).
   std::vector<Eigen::VectorXd> contactForcesOf(const InterfaceSystem& system) const;
   double paraviewTime() const;
-  void checkPenetration() const;       // NumericalBreakdown beyond max_penetration_fraction t0
+  void checkPenetration() const;  // NumericalBreakdown beyond max_penetration_fraction t0
 
   SceneParameters scene_;
   CouplerOptions options_;
@@ -163,7 +163,7 @@ class Coupler {
   std::unique_ptr<NodeToSegmentContact> contact_;
   std::unique_ptr<InterfaceForceCorrection> interface_forces_;  // with contact only
   std::map<std::string, double> interface_mismatch_;  // per role, at the increment's start
-  double last_r_min_ = 1;  // of the last committed increment
+  double last_r_min_ = 1;                             // of the last committed increment
   std::unique_ptr<ParaViewCollection> paraview_;
   std::map<std::string, double> merged_;
   OutOfBalanceMonitor out_of_balance_;

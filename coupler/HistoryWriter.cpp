@@ -8,10 +8,9 @@ const char* const kQuantities[] = {"stroke", "pressure", "h", "piston_force", "p
 // After r_min, limit, residual_norm (the largest participant's out-of-balance force relative to
 // its force scale) and the participants' own (residual_norm.<role>): the physical checks of
 // the coupled runs.
-const char* const kChecks[] = {
-    "contact_force_z", "contact.max_penetration", "contact.active", "contact.chatter",
-    "sheet_volume_change", "die_volume_change", "die_mean_pressure", "die_min_jacobian",
-    "seconds.increment"};
+const char* const kChecks[] = {"contact_force_z",   "contact.max_penetration", "contact.active",
+                               "contact.chatter",   "sheet_volume_change",     "die_volume_change",
+                               "die_mean_pressure", "die_min_jacobian",        "seconds.increment"};
 // After each participant's seconds.<role>: the coupling itself: contact states and re-solves, the
 // interface system's size and 1-norm condition (output.coupling_study), the bytes the coupler
 // moved and its time solving and waiting; the equilibrium iteration (the largest residual norm
@@ -19,10 +18,11 @@ const char* const kChecks[] = {
 // because a participant could not apply one, its time); 1 while the die factorises by LDL^T (or
 // LU), its tangent found indefinite (DieModel::factorize).
 const char* const kCoupling[] = {
-    "contact.slipping", "contact.resolves", "interface.unknowns", "interface.condition",
-    "bytes.increment", "seconds.interface_solve", "seconds.coupler_waiting",
-    "residual_norm.committed", "equilibrium.corrections", "equilibrium.reverted",
-    "equilibrium.diverged", "seconds.equilibrium", "die_indefinite_tangent"};
+    "contact.slipping",        "contact.resolves",        "interface.unknowns",
+    "interface.condition",     "bytes.increment",         "seconds.interface_solve",
+    "seconds.coupler_waiting", "residual_norm.committed", "equilibrium.corrections",
+    "equilibrium.reverted",    "equilibrium.diverged",    "seconds.equilibrium",
+    "die_indefinite_tangent"};
 }  // namespace
 
 HistoryWriter::HistoryWriter(const std::string& path, const std::vector<std::string>& roles)

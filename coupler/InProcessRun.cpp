@@ -117,8 +117,9 @@ long runOverChannels(const SceneParameters& scene, const Participants& participa
       serveParticipants(scene, participants, participant_ends, mutex, participant_failure);
   long increments = 0;
   {
-    Coupler coupler(scene, optionsOf(scene, output_folder,
-                                     transport == InProcessTransport::Memory ? "memory" : endpoint));
+    Coupler coupler(scene,
+                    optionsOf(scene, output_folder,
+                              transport == InProcessTransport::Memory ? "memory" : endpoint));
     coupler.setObserver(observer);
     ParticipantAdmission admission(scene, scene.name, output_folder);
     coupler_failure = runCoupler(coupler, output_folder, increments, [&] {

@@ -13,8 +13,8 @@ namespace flexdie {
 struct InterfaceSolve {
   bool correction = false;  // an equilibrium correction; else the trial
   long increment = 0;
-  const InterfaceSystem& system;        // the blocks as solved, g with the interface mismatch
-  const ContactContribution& contact;   // ties and contact on the stacked point displacements
+  const InterfaceSystem& system;       // the blocks as solved, g with the interface mismatch
+  const ContactContribution& contact;  // ties and contact on the stacked point displacements
   const InterfaceSolution& solution;
   // What the coupler added to each participant's g (InterfaceForceCorrection: delta_i / r_est,
   // in its interface DOFs); empty without contact.

@@ -110,7 +110,9 @@ CorrectionAnswer LocalParticipant::collectCorrection() {
   return take(correction_, "a Correction");
 }
 
-void LocalParticipant::finish(long, const std::string&) { collect(); }
+void LocalParticipant::finish(long, const std::string&) {
+  collect();
+}
 
 // Waits for work still in hand (the coupler stops while this participant computes), then writes
 // the last committed state under the tag, as ParticipantClient does on the coupler's Abort.
@@ -127,8 +129,10 @@ void LocalParticipant::abort(long, const std::string&, const std::string& output
   try {
     responder_.writeOutput(output_tag);
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "participant '%s': writing the output of the last committed state "
-                         "under '%s' failed: %s\n", role_.c_str(), output_tag.c_str(), e.what());
+    std::fprintf(stderr,
+                 "participant '%s': writing the output of the last committed state "
+                 "under '%s' failed: %s\n",
+                 role_.c_str(), output_tag.c_str(), e.what());
   }
 }
 

@@ -47,11 +47,11 @@ namespace flexdie {
 // place in the state machine and the geometry of the current increment (start of it).
 struct ContactPoint : ContactForceState {
   std::size_t pair = 0;
-  int slave_local = 0;              // the slave's point index in its participant
-  Eigen::Index slave = -1;          // global point index
-  bool touching = false;            // landed on the master by the last step's r4
-  int flips = 0;                    // state switches inside the current increment
-  bool candidate = false;           // projects onto the master
+  int slave_local = 0;                        // the slave's point index in its participant
+  Eigen::Index slave = -1;                    // global point index
+  bool touching = false;                      // landed on the master by the last step's r4
+  int flips = 0;                              // state switches inside the current increment
+  bool candidate = false;                     // projects onto the master
   Eigen::Index master_a = -1, master_b = -1;  // global points of the master segment (-1: rigid)
   double xi = 0, gap = 0;
   Eigen::Vector2d normal = Eigen::Vector2d::Zero(), tangent = Eigen::Vector2d::Zero();
@@ -59,7 +59,7 @@ struct ContactPoint : ContactForceState {
 
 struct ContactStatistics {
   int active = 0, sticking = 0, slipping = 0, resolves = 0, chatter = 0;
-  double max_penetration = 0;   // max(-gap) over active points at the increment start [mm]
+  double max_penetration = 0;            // max(-gap) over active points at the increment start [mm]
   std::vector<double> pair_penetration;  // the same per contact pair [mm]
 };
 
@@ -111,11 +111,11 @@ class NodeToSegmentContact {
     std::size_t slave_block = 0;
     const Surface* slave = nullptr;
     std::size_t master_block = 0;
-    std::vector<int> master_points;    // local indices (deformable master)
+    std::vector<int> master_points;  // local indices (deformable master)
     int master_side = 1;
     const RigidToolSurface* tool = nullptr;
-    double thickness = 0;      // the smaller positive thickness of the two surfaces; 0: none
-    double length_scale = 1;   // thickness, or 1 mm without one
+    double thickness = 0;     // the smaller positive thickness of the two surfaces; 0: none
+    double length_scale = 1;  // thickness, or 1 mm without one
   };
   void setUp(const InterfaceSystem& system);
   void project(const InterfaceSystem& system, const Eigen::Matrix2Xd& x, ContactPoint& c) const;

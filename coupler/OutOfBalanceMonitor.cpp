@@ -4,15 +4,16 @@
 
 namespace flexdie {
 
-std::vector<std::string> OutOfBalanceMonitor::observe(long increment, const std::string& role,
-                                                      const std::map<std::string, double>& summary) {
+std::vector<std::string> OutOfBalanceMonitor::observe(
+    long increment, const std::string& role, const std::map<std::string, double>& summary) {
   std::vector<std::string> issued;
   const auto it = summary.find("residual_norm");
   if (it == summary.end()) {
     if (missing_.insert(role).second)
-      issued.push_back("participant '" + role + "' reports no residual_norm (increment " +
-                       std::to_string(increment) +
-                       "): its equilibrium cannot be checked (docs/protocol.md, \"residual_norm\")");
+      issued.push_back(
+          "participant '" + role + "' reports no residual_norm (increment " +
+          std::to_string(increment) +
+          "): its equilibrium cannot be checked (docs/protocol.md, \"residual_norm\")");
   } else if (!(it->second <= kBound) && exceeded_.insert(role).second) {
     char value[32];
     std::snprintf(value, sizeof value, "%.3g", it->second);

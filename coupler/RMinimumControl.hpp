@@ -12,8 +12,8 @@ namespace flexdie {
 
 struct LimitCandidate {
   double value = 1;
-  std::string kind;   // "r1", ...
-  std::string who;    // participant role or "coupler"
+  std::string kind;  // "r1", ...
+  std::string who;   // participant role or "coupler"
   std::string where;
 };
 
@@ -21,8 +21,8 @@ struct LimitCandidate {
 struct Target {
   std::string quantity;  // "h", "stroke"
   double value = 0;
-  std::string tag;       // output tag, e.g. "h19.5"; empty for a pure end condition
-  bool ends = false;     // reaching it ends the run
+  std::string tag;    // output tag, e.g. "h19.5"; empty for a pure end condition
+  bool ends = false;  // reaching it ends the run
   bool reached = false;
 };
 

@@ -14,7 +14,8 @@ RigidToolSurface::RigidToolSurface(const RigidToolParameters& p)
     if (piece.segment) {
       q.a = {piece.segment->r0, piece.segment->z0};
       q.b = {piece.segment->r1, piece.segment->z1};
-      if ((q.b - q.a).norm() == 0) throw UserError("rigid tool '" + name_ + "': a segment has zero length");
+      if ((q.b - q.a).norm() == 0)
+        throw UserError("rigid tool '" + name_ + "': a segment has zero length");
     } else {
       FLEXDIE_ASSERT(piece.arc.has_value(), "a rigid piece is a segment or an arc");
       q.arc = true;
@@ -22,7 +23,8 @@ RigidToolSurface::RigidToolSurface(const RigidToolParameters& p)
       q.radius = piece.arc->radius;
       q.start = piece.arc->start_deg * std::numbers::pi / 180;
       q.end = piece.arc->end_deg * std::numbers::pi / 180;
-      if (!(q.end > q.start)) throw UserError("rigid tool '" + name_ + "': an arc needs end_deg > start_deg");
+      if (!(q.end > q.start))
+        throw UserError("rigid tool '" + name_ + "': an arc needs end_deg > start_deg");
     }
     pieces_.push_back(q);
   }

@@ -16,10 +16,10 @@ struct ClosestPoint {
   Eigen::Vector2d point = Eigen::Vector2d::Zero();
   Eigen::Vector2d normal = Eigen::Vector2d::UnitZ().head<2>();  // outward, unit
   Eigen::Vector2d tangent = Eigen::Vector2d::UnitX();           // walking direction, unit
-  double gap = 0;                                                // (x - point) . normal
-  double distance = 0;                                           // |x - point|
+  double gap = 0;                                               // (x - point) . normal
+  double distance = 0;                                          // |x - point|
   int piece = -1;
-  double xi = 0;                                                 // position along the piece
+  double xi = 0;        // position along the piece
   int beyond_ends = 0;  // -1 / +1: the point projects before the tool's first / past its last end
 };
 
@@ -32,8 +32,8 @@ class RigidToolSurface {
  private:
   struct Piece {
     bool arc = false;
-    Eigen::Vector2d a, b;            // segment ends
-    Eigen::Vector2d centre;          // arc
+    Eigen::Vector2d a, b;                   // segment ends
+    Eigen::Vector2d centre;                 // arc
     double radius = 0, start = 0, end = 0;  // arc angles [rad], counter-clockwise start -> end
   };
   ClosestPoint onSegment(const Piece& p, const Eigen::Vector2d& x) const;

@@ -12,7 +12,6 @@
 
 namespace flexdie {
 
-
 struct QuadraturePoint {
   Eigen::Vector2d X;  // reference position [mm]
   double area = 0;    // reference area weight dA [mm^2] (no 2 pi r)

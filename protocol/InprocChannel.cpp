@@ -51,7 +51,7 @@ std::optional<std::string> InprocChannel::receiveBytes(int timeout_ms) {
 std::string InprocChannel::peerFailure() {
   std::lock_guard lock(link_->mutex);
   return link_->closed[1 - side_] && link_->queue[side_].empty() ? "its in-process channel closed"
-                                                                  : "";
+                                                                 : "";
 }
 
 }  // namespace flexdie

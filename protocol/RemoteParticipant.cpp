@@ -37,7 +37,8 @@ void RemoteParticipant::postBegin(const IncrementLoad& load) {
 // After a Committed without the `next` asked for, the participant's Abort follows (its reason
 // is the error) or, from a participant that sends it late, the next increment's Condensed.
 CondensedSystem RemoteParticipant::collectCondensed() {
-  const char* what = next_missing_ ? "the next increment's Condensed (Committed.next)" : "Condensed";
+  const char* what =
+      next_missing_ ? "the next increment's Condensed (Committed.next)" : "Condensed";
   next_missing_ = false;
   return fromWire(expect(wire::Envelope::kCondensed, what).condensed());
 }

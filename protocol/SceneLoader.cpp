@@ -38,7 +38,8 @@ RigidToolParameters readRigidTool(const SceneReader& in, const Node& node) {
     t.pieces.push_back(piece);
   }
   t.outward_side = in.integer(node, "outward_side", {-1, 1}, t.outward_side);
-  if (t.outward_side == 0) in.fail(in.where(node, "outward_side"), node.path + ".outward_side must be +1 or -1");
+  if (t.outward_side == 0)
+    in.fail(in.where(node, "outward_side"), node.path + ".outward_side must be +1 or -1");
   return t;
 }
 
@@ -76,17 +77,24 @@ void readCoupling(const SceneReader& in, const Node& root, SceneParameters& scen
   }
   const Node loading = in.required(root, "loading");
   switch (in.enumeration(loading, "control", std::nullopt)) {
-    case scene::Loading::PRESSURE: scene.loading.control = LoadControl::Pressure; break;
-    case scene::Loading::POLE_RISE: scene.loading.control = LoadControl::PoleRise; break;
-    default: scene.loading.control = LoadControl::Stroke;
+    case scene::Loading::PRESSURE:
+      scene.loading.control = LoadControl::Pressure;
+      break;
+    case scene::Loading::POLE_RISE:
+      scene.loading.control = LoadControl::PoleRise;
+      break;
+    default:
+      scene.loading.control = LoadControl::Stroke;
   }
   scene.loading.trial_increment = in.number(loading, "trial_increment", kPositive);
 
   const Node end = in.required(root, "end");
-  if (in.has(end, "bulge_height")) scene.end.bulge_height = in.number(end, "bulge_height", kPositive);
+  if (in.has(end, "bulge_height"))
+    scene.end.bulge_height = in.number(end, "bulge_height", kPositive);
   if (in.has(end, "stroke")) scene.end.stroke = in.number(end, "stroke", kPositive);
   if (in.has(end, "increments")) scene.end.increments = in.integer(end, "increments", {1, 1e9});
-  scene.end.max_increments = static_cast<long>(in.number(end, "max_increments", {1, 1e9}, double(scene.end.max_increments)));
+  scene.end.max_increments = static_cast<long>(
+      in.number(end, "max_increments", {1, 1e9}, double(scene.end.max_increments)));
   if (!scene.end.bulge_height && !scene.end.stroke && !scene.end.increments)
     in.fail(end.location, "end: give at least one of bulge_height, stroke, increments");
 
@@ -96,7 +104,9 @@ void readCoupling(const SceneReader& in, const Node& root, SceneParameters& scen
     double last = 0;
     for (int i = 0; i < in.count(r, "bulge_heights"); ++i) {
       const double h = r.message.GetReflection()->GetRepeatedDouble(r.message, f, i);
-      if (!(h > last)) in.fail(in.where(r, "bulge_heights", i), "report.bulge_heights must be positive and increasing");
+      if (!(h > last))
+        in.fail(in.where(r, "bulge_heights", i),
+                "report.bulge_heights must be positive and increasing");
       scene.reported_heights.push_back(last = h);
     }
   }
@@ -111,12 +121,15 @@ void readCoupling(const SceneReader& in, const Node& root, SceneParameters& scen
   if (in.has(root, "numerics")) {
     const Node n = in.child(root, "numerics");
     auto& num = scene.numerics;
-    num.normal_penalty_factor = in.number(n, "normal_penalty_factor", {1e-3, 1e8}, num.normal_penalty_factor);
-    num.tangential_penalty_factor = in.number(n, "tangential_penalty_factor", {1e-3, 1e8}, num.tangential_penalty_factor);
+    num.normal_penalty_factor =
+        in.number(n, "normal_penalty_factor", {1e-3, 1e8}, num.normal_penalty_factor);
+    num.tangential_penalty_factor =
+        in.number(n, "tangential_penalty_factor", {1e-3, 1e8}, num.tangential_penalty_factor);
     num.min_step_fraction = in.number(n, "min_step_fraction", {1e-12, 0.1}, num.min_step_fraction);
     num.max_penetration_fraction =
         in.number(n, "max_penetration_fraction", {1e-6, 1.0}, num.max_penetration_fraction);
-    num.handshake_timeout_s = in.number(n, "handshake_timeout_s", kPositive, num.handshake_timeout_s);
+    num.handshake_timeout_s =
+        in.number(n, "handshake_timeout_s", kPositive, num.handshake_timeout_s);
     num.reply_timeout_s = in.number(n, "reply_timeout_s", {0, kInf}, num.reply_timeout_s);
     num.equilibrium_iterations =
         in.integer(n, "equilibrium_iterations", {0, 10}, num.equilibrium_iterations);

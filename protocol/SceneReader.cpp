@@ -35,7 +35,8 @@ std::string Range::text() const {
   return out.str();
 }
 
-std::unique_ptr<ParsedScene> parseSceneText(const std::string& text, const std::string& source_name) {
+std::unique_ptr<ParsedScene> parseSceneText(const std::string& text,
+                                            const std::string& source_name) {
   auto scene = std::make_unique<ParsedScene>();
   scene->file = source_name;
   pb::TextFormat::Parser parser;
@@ -72,7 +73,8 @@ bool SceneReader::has(const Node& node, const char* name) const {
   return node.message.GetReflection()->HasField(node.message, field(node, name));
 }
 
-pb::TextFormat::ParseLocation SceneReader::where(const Node& node, const char* name, int index) const {
+pb::TextFormat::ParseLocation SceneReader::where(const Node& node, const char* name,
+                                                 int index) const {
   if (node.tree) {
     const auto loc = node.tree->GetLocation(field(node, name), index);
     if (loc.line >= 0) return loc;
@@ -87,8 +89,8 @@ std::string SceneReader::path(const Node& node, const char* name) const {
 Node SceneReader::child(const Node& node, const char* name, int index) const {
   const auto* f = field(node, name);
   const auto* r = node.message.GetReflection();
-  const pb::Message& m = index < 0 ? r->GetMessage(node.message, f)
-                                   : r->GetRepeatedMessage(node.message, f, index);
+  const pb::Message& m =
+      index < 0 ? r->GetMessage(node.message, f) : r->GetRepeatedMessage(node.message, f, index);
   const auto* tree = node.tree ? node.tree->GetTreeForNested(f, index) : nullptr;
   std::string p = path(node, name);
   if (index >= 0) p.append("[").append(std::to_string(index)).append("]");
@@ -114,11 +116,20 @@ double SceneReader::number(const Node& node, const char* name, const Range& rang
     const auto* f = field(node, name);
     const auto* r = node.message.GetReflection();
     switch (f->cpp_type()) {
-      case pb::FieldDescriptor::CPPTYPE_DOUBLE: v = r->GetDouble(node.message, f); break;
-      case pb::FieldDescriptor::CPPTYPE_INT32: v = r->GetInt32(node.message, f); break;
-      case pb::FieldDescriptor::CPPTYPE_INT64: v = double(r->GetInt64(node.message, f)); break;
-      case pb::FieldDescriptor::CPPTYPE_UINT32: v = r->GetUInt32(node.message, f); break;
-      default: FLEXDIE_ASSERT(false, std::string("not a number field: ") + name);
+      case pb::FieldDescriptor::CPPTYPE_DOUBLE:
+        v = r->GetDouble(node.message, f);
+        break;
+      case pb::FieldDescriptor::CPPTYPE_INT32:
+        v = r->GetInt32(node.message, f);
+        break;
+      case pb::FieldDescriptor::CPPTYPE_INT64:
+        v = double(r->GetInt64(node.message, f));
+        break;
+      case pb::FieldDescriptor::CPPTYPE_UINT32:
+        v = r->GetUInt32(node.message, f);
+        break;
+      default:
+        FLEXDIE_ASSERT(false, std::string("not a number field: ") + name);
     }
   }
   if (!std::isfinite(v) || !range.contains(v)) {
@@ -148,7 +159,8 @@ std::string SceneReader::text(const Node& node, const char* name,
   return node.message.GetReflection()->GetString(node.message, field(node, name));
 }
 
-int SceneReader::enumeration(const Node& node, const char* name, std::optional<int> fallback) const {
+int SceneReader::enumeration(const Node& node, const char* name,
+                             std::optional<int> fallback) const {
   const int v = has(node, name)
                     ? node.message.GetReflection()->GetEnumValue(node.message, field(node, name))
                     : 0;
@@ -179,7 +191,8 @@ Node SceneReader::body(const ParsedScene& scene, const std::string& role,
     std::vector<const pb::FieldDescriptor*> fields;
     r->ListFields(p.message, &fields);
     for (const auto* f : fields)
-      if (f->is_extension()) held += std::string(held.empty() ? "" : ", ") + "[" + f->full_name() + "]";
+      if (f->is_extension())
+        held += std::string(held.empty() ? "" : ", ") + "[" + f->full_name() + "]";
     fail(p.location, "participant '" + role + "' has no body [" + extension->full_name() +
                          "] { ... }; write it in the participant's block" +
                          (held.empty() ? std::string() : " (it holds " + held + ")"));

@@ -53,7 +53,8 @@ struct ParsedScene {
 
 // The scene in `text`; a UserError "source_name:line:column: ..." at the first syntax error, a
 // field the schema lacks or a value of the wrong type.
-std::unique_ptr<ParsedScene> parseSceneText(const std::string& text, const std::string& source_name);
+std::unique_ptr<ParsedScene> parseSceneText(const std::string& text,
+                                            const std::string& source_name);
 // The same for a file; a UserError naming it when it cannot be read.
 std::unique_ptr<ParsedScene> readSceneFile(const std::string& path);
 

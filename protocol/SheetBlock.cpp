@@ -43,11 +43,17 @@ SheetParameters readSheet(const SceneReader& in, const Node& node) {
   s.clamped_edge = in.flag(node, "clamped_edge", s.clamped_edge);
   s.symmetry_axis = in.flag(node, "symmetry_axis", s.symmetry_axis);
   switch (in.enumeration(node, "fluid_pressure", sheet::Sheet::NONE)) {
-    case sheet::Sheet::PRESSURE: s.pressure_control = FollowerPressureControl::Pressure; break;
-    case sheet::Sheet::POLE_RISE: s.pressure_control = FollowerPressureControl::PoleRise; break;
-    default: s.pressure_control = FollowerPressureControl::None;
+    case sheet::Sheet::PRESSURE:
+      s.pressure_control = FollowerPressureControl::Pressure;
+      break;
+    case sheet::Sheet::POLE_RISE:
+      s.pressure_control = FollowerPressureControl::PoleRise;
+      break;
+    default:
+      s.pressure_control = FollowerPressureControl::None;
   }
-  s.strain_increment_limit = in.number(node, "strain_increment_limit", {1e-6, 0.1}, s.strain_increment_limit);
+  s.strain_increment_limit =
+      in.number(node, "strain_increment_limit", {1e-6, 0.1}, s.strain_increment_limit);
   s.rotation_increment_limit_deg =
       in.number(node, "rotation_increment_limit_deg", {1e-3, 10}, s.rotation_increment_limit_deg);
   s.yield_step_floor = in.number(node, "yield_step_floor", {0, 0.1}, s.yield_step_floor);

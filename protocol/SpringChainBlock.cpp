@@ -17,9 +17,11 @@ SpringChainParameters readSpringChain(const SceneReader& in, const Node& node) {
   if (c.spacing == 0) in.fail(in.where(node, "spacing"), node.path + ".spacing must not be 0");
   c.stiffness = in.number(node, "stiffness", kPositive, c.stiffness);
   c.cubic = in.number(node, "cubic", {0, kInf}, c.cubic);
-  c.interface_nodes = in.integer(node, "interface_nodes", {1, double(c.nodes - 1)}, c.interface_nodes);
+  c.interface_nodes =
+      in.integer(node, "interface_nodes", {1, double(c.nodes - 1)}, c.interface_nodes);
   c.driven = in.flag(node, "driven", c.driven);
-  c.elongation_increment_limit = in.number(node, "elongation_increment_limit", kPositive, c.elongation_increment_limit);
+  c.elongation_increment_limit =
+      in.number(node, "elongation_increment_limit", kPositive, c.elongation_increment_limit);
   return c;
 }
 

@@ -15,7 +15,8 @@ void toWire(const Eigen::MatrixXd& matrix, wire::DenseMatrix& out) {
 Eigen::MatrixXd fromWire(const wire::DenseMatrix& in) {
   Eigen::MatrixXd m(in.rows(), in.cols());
   for (unsigned i = 0; i < in.rows(); ++i)
-    for (unsigned j = 0; j < in.cols(); ++j) m(i, j) = in.values(static_cast<int>(i * in.cols() + j));
+    for (unsigned j = 0; j < in.cols(); ++j)
+      m(i, j) = in.values(static_cast<int>(i * in.cols() + j));
   return m;
 }
 

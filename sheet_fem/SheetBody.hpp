@@ -11,8 +11,8 @@
 #include <vector>
 
 #include "base/CoupledParticipant.hpp"
-#include "base/SheetParameters.hpp"
 #include "base/GaussLegendreRule.hpp"
+#include "base/SheetParameters.hpp"
 #include "sheet_fem/J2PlaneStressPlasticity.hpp"
 #include "sheet_fem/MindlinShellElement.hpp"
 

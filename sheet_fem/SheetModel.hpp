@@ -11,12 +11,12 @@
 // with R = p f_hat + F_c - f_int the out-of-balance force of the committed state (residual-force
 // correction), F_c the interface forces accumulated from the coupler's answers (f_c = S x - g
 // per increment; the coupler corrects their lag behind the contact), r_est the last committed
-// r_min clamped to [0.02, 1] (the coupler scales the whole trial by r_min, so R / r_est removes about
-// all of R when r_min repeats), e_h the pole's u_z and s a stiffness scale.
-// Interface DOFs: u_r, u_z, rotation of every node when a face can touch (bottom_face_contact /
-// top_face_contact), except fixed/prescribed DOFs and, under pole-rise control, the pole's u_z
-// (the control itself; its face point then moves in z by the control increment, which G does not
-// carry). Points: the face points x -/+ (t/2) d at those nodes, so G carries the lever arm.
+// r_min clamped to [0.02, 1] (the coupler scales the whole trial by r_min, so R / r_est removes
+// about all of R when r_min repeats), e_h the pole's u_z and s a stiffness scale. Interface DOFs:
+// u_r, u_z, rotation of every node when a face can touch (bottom_face_contact / top_face_contact),
+// except fixed/prescribed DOFs and, under pole-rise control, the pole's u_z (the control itself;
+// its face point then moves in z by the control increment, which G does not carry). Points: the
+// face points x -/+ (t/2) d at those nodes, so G carries the lever arm.
 #pragma once
 
 #include <Eigen/Dense>
@@ -69,8 +69,9 @@ class SheetModel : public CoupledParticipant {
   long committedIncrements() const { return increment_; }
   FollowerPressureControl pressureControl() const { return control_; }
 
-  // The uncondensed system of the last condense() or condenseCorrection() (exactness checks): K y = f with the
-  // unknowns listed in `unknown_names`, and the positions of the interface DOFs among them.
+  // The uncondensed system of the last condense() or condenseCorrection() (exactness checks): K y =
+  // f with the unknowns listed in `unknown_names`, and the positions of the interface DOFs among
+  // them.
   struct ReducedSystem {
     Eigen::SparseMatrix<double> K;
     Eigen::VectorXd f;

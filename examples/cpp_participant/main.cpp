@@ -137,6 +137,7 @@ int main(int argc, char** argv) {
       [](const flexdie::SceneParameters& scene,
          const std::string& role) -> std::unique_ptr<flexdie::CoupledParticipant> {
         // Its body, [flexdie.stand_in.spring_chain] { ... } in the participant's block.
-        return std::make_unique<SpringChain>(flexdie::readSpringChainBlock(scene.source_file, role));
+        return std::make_unique<SpringChain>(
+            flexdie::readSpringChainBlock(scene.source_file, role));
       });
 }

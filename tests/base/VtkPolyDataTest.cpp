@@ -25,7 +25,8 @@ TEST(VtkPolyData, WritesPointsArraysAndAPolyline) {
   std::stringstream text;
   text << in.rdbuf();
   const std::string s = text.str();
-  EXPECT_NE(s.find("NumberOfPoints=\"3\" NumberOfVerts=\"0\" NumberOfLines=\"1\""), std::string::npos);
+  EXPECT_NE(s.find("NumberOfPoints=\"3\" NumberOfVerts=\"0\" NumberOfLines=\"1\""),
+            std::string::npos);
   EXPECT_NE(s.find("2.5 41 0\n"), std::string::npos);
   EXPECT_NE(s.find("Name=\"thickness\" NumberOfComponents=\"1\""), std::string::npos);
   EXPECT_NE(s.find("1 0.9 0.8 "), std::string::npos);

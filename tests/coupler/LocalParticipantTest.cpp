@@ -23,12 +23,14 @@ namespace {
 namespace fs = std::filesystem;
 
 const SpringChainParameters& left() {
-  static const SpringChainParameters chain =
-      readSpringChainBlock(std::string(FLEXDIE_SOURCE_DIR) + "/cases/spring_chains.textproto", "left");
+  static const SpringChainParameters chain = readSpringChainBlock(
+      std::string(FLEXDIE_SOURCE_DIR) + "/cases/spring_chains.textproto", "left");
   return chain;
 }
 
-IncrementLoad load(long increment) { return {increment, 0.05, 0, 0, 1.0}; }
+IncrementLoad load(long increment) {
+  return {increment, 0.05, 0, 0, 1.0};
+}
 
 // Both chains must be inside condense() at once: each waits there (up to 10 s) for the other.
 struct Meeting {

@@ -6,7 +6,8 @@ using namespace flexdie;
 
 TEST(RMinimumControl, TakesTheSmallestLimitAndNamesIt) {
   RMinimumControl control({});
-  const auto d = control.decide({{0.7, "r2", "sheet", "element 3"}, {0.4, "r1", "sheet", "element 9"},
+  const auto d = control.decide({{0.7, "r2", "sheet", "element 3"},
+                                 {0.4, "r1", "sheet", "element 9"},
                                  {1.5, "r3", "sheet", ""}},
                                 {}, {});
   EXPECT_DOUBLE_EQ(d.r_min, 0.4);
@@ -21,7 +22,8 @@ TEST(RMinimumControl, NeverExceedsOne) {
 
 // Reference: r_out = (H - h) / dh exactly, so h lands on H to round-off.
 TEST(RMinimumControl, LandsExactlyOnReportedHeightsAndTagsThem) {
-  RMinimumControl control({{"h", 10.0, heightTag(10.0), false}, {"h", 19.5, heightTag(19.5), true}});
+  RMinimumControl control(
+      {{"h", 10.0, heightTag(10.0), false}, {"h", 19.5, heightTag(19.5), true}});
   double h = 9.8;
   auto d = control.decide({{0.9, "r2", "sheet", ""}}, {{"h", h}}, {{"h", 0.5}});
   EXPECT_DOUBLE_EQ(d.r_min, (10.0 - 9.8) / 0.5);

@@ -10,8 +10,8 @@
 //      (derivative by central differences, h = 1e-7); uniaxial: the lateral stretch solves
 //      sigma_rr = 0 (bisection to 1e-14), force = -sigma_zz pi R^2 l_r^2; confined: l_r = 1.
 // Tolerance (from the issue): the piston force within 1 % of the closed form at 40 %.
-#include "base/ResidualForceCorrection.hpp"
 #include <gtest/gtest.h>
+#include "base/ResidualForceCorrection.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -154,11 +154,11 @@ TEST(BlockCompression, HypoelasticUniaxialNodalIntegration) {
   checkBlock(false, false, DieIntegration::StabilizedNodal);
 }
 
-// Scene B (docs/architecture.md): how far a hypoelastic die's uniaxial-compression curve lies from the Mooney-Rivlin
-// polyurethane up to 40 % nominal strain. The hypoelastic model gets the same small-strain moduli
-// (E = 9 kappa G / (3 kappa + G) = 29.95 MPa, nu = (3 kappa - 2 G) / (2 (3 kappa + G)) = 0.4975).
-// Nominal stress = piston force / initial area. The EFG die is run for both laws and must match
-// its own closed form within 1 % at every tabulated strain; the table goes to
+// Scene B (docs/architecture.md): how far a hypoelastic die's uniaxial-compression curve lies from
+// the Mooney-Rivlin polyurethane up to 40 % nominal strain. The hypoelastic model gets the same
+// small-strain moduli (E = 9 kappa G / (3 kappa + G) = 29.95 MPa, nu = (3 kappa - 2 G) / (2 (3
+// kappa + G)) = 0.4975). Nominal stress = piston force / initial area. The EFG die is run for both
+// laws and must match its own closed form within 1 % at every tabulated strain; the table goes to
 // docs/validation-die.md.
 TEST(BlockCompression, HypoelasticVersusMooneyRivlinCurve) {
   const double G = 10.0, kappa = 2000.0;

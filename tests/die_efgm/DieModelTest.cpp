@@ -3,10 +3,11 @@
 //   the same K, f, an interface stiffness Kc (random SPD, like a contact stiffness) and force
 //   fc; condensing (S + Kc) d = g + fc and recovering must give the same du. Tolerance 1e-10
 //   relative (from the issue), and Gm du = d to 1e-10.
-// - Scene A (docs/architecture.md): 24 x 19 nodes, E = 10, nu = 0.49, a few increments against a flat
+// - Scene A (docs/architecture.md): 24 x 19 nodes, E = 10, nu = 0.49, a few increments against a
+// flat
 //   plate: interface geometry, summary keys, output file.
-#include "base/ResidualForceCorrection.hpp"
 #include <gtest/gtest.h>
+#include "base/ResidualForceCorrection.hpp"
 
 #include <Eigen/SparseLU>
 #include <cmath>

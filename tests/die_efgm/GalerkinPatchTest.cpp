@@ -35,7 +35,7 @@ PatchResult patch(double perturbation, int order) {
   cp.seed = 3;
   const HypoelasticMaterial m{10.0, 0.3};
   EfgSolidBody body(RectangleDomain{0, 10, 0, 10}, 11, 11, mp, cp,
-                           std::make_unique<HypoelasticJaumann>(m));
+                    std::make_unique<HypoelasticJaumann>(m));
   body.addPenalty(DomainSide::Inner, 0, 1e4);
   body.addPenalty(DomainSide::Bottom, 1, 1e4);
   const double eps = 1e-4;

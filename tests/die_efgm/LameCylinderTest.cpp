@@ -42,7 +42,7 @@ LameResult solveLame(double nu, int nodes_radial, double perturbation, bool proj
   cp.fraction = perturbation;
   cp.seed = 11;
   EfgSolidBody body(RectangleDomain{a, b, 0.0, length}, nodes_radial, nodes_axial, mp, cp,
-                           std::make_unique<HypoelasticJaumann>(HypoelasticMaterial{E, nu}));
+                    std::make_unique<HypoelasticJaumann>(HypoelasticMaterial{E, nu}));
   body.addPenalty(DomainSide::Bottom, 1, 1e4);
   body.addPenalty(DomainSide::Top, 1, 1e4);
   const Eigen::SparseMatrix<double>& K = body.assembleTangent(1);

@@ -40,7 +40,7 @@ RotationResult rotate(std::unique_ptr<const DieMaterialLaw> material, double per
   cp.fraction = perturbation;
   cp.seed = 5;
   EfgSolidBody body(RectangleDomain{0.0, 10.0, 0.0, 8.0}, 8, 7, mp, cp, std::move(material),
-                           Kinematics::PlaneStrain);
+                    Kinematics::PlaneStrain);
   for (MaterialPoint& p : body.mutablePoints()) p.sigma = sigma0;
   const Eigen::Vector2d centre(5.0, 4.0);
   const int steps = 100;

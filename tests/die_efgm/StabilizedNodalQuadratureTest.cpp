@@ -142,7 +142,7 @@ int zeroEnergyModes(DieIntegration integration, int order) {
   mp.integration = integration;
   mp.gauss_order = order;
   EfgSolidBody body(RectangleDomain{0.0, 5.0, 0.0, 4.0}, 6, 5, mp, CloudPerturbation{},
-                           std::make_unique<MooneyRivlin>(MooneyRivlinMaterial{1.0, 0.0, 50.0}));
+                    std::make_unique<MooneyRivlin>(MooneyRivlinMaterial{1.0, 0.0, 50.0}));
   const Eigen::MatrixXd K(body.assembleTangent(0));
   const Eigen::VectorXd lambda = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(K).eigenvalues();
   int zero = 0;
@@ -180,7 +180,7 @@ TEST(StabilizedNodalQuadrature, TangentIsTheDerivativeOfTheInternalForce) {
   MeshfreeParameters mp;
   mp.integration = DieIntegration::StabilizedNodal;
   EfgSolidBody body(RectangleDomain{0.0, 5.0, 0.0, 4.0}, 7, 6, mp, CloudPerturbation{0.2, 3},
-                           std::make_unique<MooneyRivlin>(MooneyRivlinMaterial{1.0, 0.2, 60.0}));
+                    std::make_unique<MooneyRivlin>(MooneyRivlinMaterial{1.0, 0.2, 60.0}));
   // A deformed, stressed state: a non-uniform compression, in ten increments.
   Eigen::VectorXd u(body.dofCount());
   for (int node = 0; node < body.cloud().size(); ++node) {

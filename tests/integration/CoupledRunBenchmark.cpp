@@ -27,7 +27,8 @@ namespace {
 std::string scenePath() {
   const char* scene = std::getenv("FLEXDIE_BENCH_SCENE");
   return scene ? scene
-               : std::string(FLEXDIE_SOURCE_DIR) + "/tests/integration/scenes/coarse_scene_a.textproto";
+               : std::string(FLEXDIE_SOURCE_DIR) +
+                     "/tests/integration/scenes/coarse_scene_a.textproto";
 }
 
 std::string scratch(const char* name) {
@@ -49,8 +50,12 @@ void inProcess(benchmark::State& state, flexdie::InProcessTransport transport) {
   state.counters["increments"] = double(increments);
 }
 
-void BM_InProcessDirect(benchmark::State& state) { inProcess(state, flexdie::InProcessTransport::Direct); }
-void BM_InProcessMemory(benchmark::State& state) { inProcess(state, flexdie::InProcessTransport::Memory); }
+void BM_InProcessDirect(benchmark::State& state) {
+  inProcess(state, flexdie::InProcessTransport::Direct);
+}
+void BM_InProcessMemory(benchmark::State& state) {
+  inProcess(state, flexdie::InProcessTransport::Memory);
+}
 void BM_InProcessZmqInproc(benchmark::State& state) {
   inProcess(state, flexdie::InProcessTransport::ZmqInproc);
 }
@@ -58,7 +63,9 @@ void BM_InProcessZmqInproc(benchmark::State& state) {
 // kernel's socket) without the process boundary. One run per process (Iterations(1) below):
 // a later run in the same process can find its participants not connecting to the new ipc://
 // endpoint, and a run always starts in a fresh process in practice.
-void BM_InProcessZmqIpc(benchmark::State& state) { inProcess(state, flexdie::InProcessTransport::ZmqIpc); }
+void BM_InProcessZmqIpc(benchmark::State& state) {
+  inProcess(state, flexdie::InProcessTransport::ZmqIpc);
+}
 
 void BM_ThreeProcesses(benchmark::State& state) {
   const std::string command = std::string(FLEXDIE_BINARY_DIR) + "/bin/flexdie-coupler --scene " +
@@ -75,9 +82,21 @@ int iterations() {
 
 }  // namespace
 
-BENCHMARK(BM_InProcessDirect)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(iterations());
-BENCHMARK(BM_InProcessMemory)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(iterations());
-BENCHMARK(BM_InProcessZmqInproc)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(iterations());
+BENCHMARK(BM_InProcessDirect)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(iterations());
+BENCHMARK(BM_InProcessMemory)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(iterations());
+BENCHMARK(BM_InProcessZmqInproc)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(iterations());
 BENCHMARK(BM_InProcessZmqIpc)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
-BENCHMARK(BM_ThreeProcesses)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(iterations());
+BENCHMARK(BM_ThreeProcesses)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(iterations());
 BENCHMARK_MAIN();

@@ -164,7 +164,8 @@ Eigen::VectorXd monolithicSolve(const SheetModel& sheet, const DieModel& die,
   const Eigen::Index ns = S.K.rows(), nd = Kd.rows(), ms = Gs.rows(), md = Gd.rows();
   Eigen::SparseMatrix<double> E(Eigen::Index(S.interface.size()), ns);
   std::vector<Eigen::Triplet<double>> t;
-  for (std::size_t j = 0; j < S.interface.size(); ++j) t.emplace_back(Eigen::Index(j), S.interface[j], 1.0);
+  for (std::size_t j = 0; j < S.interface.size(); ++j)
+    t.emplace_back(Eigen::Index(j), S.interface[j], 1.0);
   E.setFromTriplets(t.begin(), t.end());
   const Eigen::SparseMatrix<double> Bs = Gs * E, Bd = Gd * die.interfaceMap();
   t.clear();
@@ -234,7 +235,7 @@ class MonolithicComparison : public InterfaceSolveObserver {
   }
 
   struct Compared {
-    long trials = 0, corrections = 0;  // solves compared
+    long trials = 0, corrections = 0;              // solves compared
     double worst_trial = 0, worst_correction = 0;  // largest relative differences
   } compared;
 
@@ -282,8 +283,10 @@ TEST(CoupledRunIdentity, PartitionedEqualsMonolithicInEveryIncrementOfCoarseScen
   const IdentityRun run = runCoarseSceneA(0, std::nullopt, "trial");
   EXPECT_NEAR(run.h, 8.0, 1e-9 * 8);
   EXPECT_EQ(run.compared.trials, run.increments);
-  std::printf("  %ld increments to h = %g, largest relative difference partitioned vs monolithic "
-              "%.1e\n", run.increments, run.h, run.compared.worst_trial);
+  std::printf(
+      "  %ld increments to h = %g, largest relative difference partitioned vs monolithic "
+      "%.1e\n",
+      run.increments, run.h, run.compared.worst_trial);
 }
 
 // The equilibrium correction is the same exact condensation: with the sheet's tangent assembled
@@ -303,11 +306,11 @@ TEST(CoupledRunIdentity, EquilibriumCorrectionPartitionedEqualsMonolithic) {
     EXPECT_LT(h.value(k, "residual_norm"), 0.01 * h.value(k, "residual_norm.committed"))
         << "increment " << k + 1;
   }
-  std::printf("  %ld increments, %ld corrections: largest relative difference partitioned vs "
-              "monolithic %.1e (trial %.1e); increment 1 residual %.3g -> %.3g\n",
-              run.increments, run.compared.corrections, run.compared.worst_correction,
-              run.compared.worst_trial, h.value(0, "residual_norm.committed"),
-              h.value(0, "residual_norm"));
+  std::printf(
+      "  %ld increments, %ld corrections: largest relative difference partitioned vs "
+      "monolithic %.1e (trial %.1e); increment 1 residual %.3g -> %.3g\n",
+      run.increments, run.compared.corrections, run.compared.worst_correction,
+      run.compared.worst_trial, h.value(0, "residual_norm.committed"), h.value(0, "residual_norm"));
 }
 
 }  // namespace

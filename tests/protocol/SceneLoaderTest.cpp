@@ -54,8 +54,8 @@ const std::string kSceneA = std::string(FLEXDIE_SOURCE_DIR) + "/cases/al1060_ela
 TEST(SceneLoader, EverySceneFileOfTheTreeParses) {
   int files = 0, bodies = 0;
   for (const char* folder : {"/cases", "/tests/integration/scenes", "/examples"})
-    for (const auto& entry : std::filesystem::recursive_directory_iterator(
-             std::string(FLEXDIE_SOURCE_DIR) + folder)) {
+    for (const auto& entry :
+         std::filesystem::recursive_directory_iterator(std::string(FLEXDIE_SOURCE_DIR) + folder)) {
       if (entry.path().extension() != ".textproto" ||
           entry.path().filename() == "mistyped_field.textproto")  // its error is the test
         continue;
@@ -115,7 +115,8 @@ TEST(SceneLoader, SceneAHoldsTheNumbersOfScenesMd) {
   EXPECT_DOUBLE_EQ(*a.end.bulge_height, 30.0);
   EXPECT_EQ(die.tangent_reuse, 8);              // the scene's choice (docs/validation-coupled.md)
   EXPECT_EQ(DieParameters{}.tangent_reuse, 0);  // the paper's scheme is the default
-  const std::string scene_b = std::string(FLEXDIE_SOURCE_DIR) + "/cases/ss321_polyurethane.textproto";
+  const std::string scene_b =
+      std::string(FLEXDIE_SOURCE_DIR) + "/cases/ss321_polyurethane.textproto";
   const SceneParameters b = loadScene(scene_b);
   const DieParameters b_die = readDieBlock(scene_b, "die");
   const SheetParameters b_sheet = readSheetBlock(scene_b, "sheet");
@@ -282,19 +283,24 @@ loading { control: STROKE trial_increment: 0.1 }
 end { increments: 3 })";
   const std::string e = errorOf([&] { parseDieBlock(text, "scene.textproto", "die"); });
   EXPECT_NE(e.find("scene.textproto:3:"), std::string::npos) << e;
-  EXPECT_NE(e.find("participant 'die' has no body [flexdie.die.die] { ... }"), std::string::npos) << e;
+  EXPECT_NE(e.find("participant 'die' has no body [flexdie.die.die] { ... }"), std::string::npos)
+      << e;
   const std::string wrong = errorOf([&] { parseDieBlock(text, "scene.textproto", "sheet"); });
   EXPECT_NE(wrong.find("participant 'sheet' has no body [flexdie.die.die] { ... }"),
-            std::string::npos) << wrong;
+            std::string::npos)
+      << wrong;
   EXPECT_NE(wrong.find("(it holds [flexdie.sheet.sheet])"), std::string::npos) << wrong;
   const std::string absent = errorOf([&] { parseDieBlock(text, "scene.textproto", "pad"); });
   EXPECT_NE(absent.find("scene.textproto: the scene has no participant with role 'pad'"),
-            std::string::npos) << absent;
+            std::string::npos)
+      << absent;
 }
 
 TEST(SceneLoader, RolesAreRequiredWellFormedAndUnique) {
-  const std::string tail = "loading { control: STROKE trial_increment: 0.1 }\nend { increments: 3 }\n";
-  EXPECT_NE(sceneError("name: \"t\"\n" + tail).find("the scene has no participant"), std::string::npos);
+  const std::string tail =
+      "loading { control: STROKE trial_increment: 0.1 }\nend { increments: 3 }\n";
+  EXPECT_NE(sceneError("name: \"t\"\n" + tail).find("the scene has no participant"),
+            std::string::npos);
   EXPECT_NE(sceneError("name: \"t\"\nparticipant { command: \"x\" }\n" + tail)
                 .find("missing field participant[0].role"),
             std::string::npos);
@@ -302,9 +308,10 @@ TEST(SceneLoader, RolesAreRequiredWellFormedAndUnique) {
                 .find("scene.textproto:2:15: participant[0].role 'Die' must match [a-z0-9_]+"),
             std::string::npos)
       << sceneError("name: \"t\"\nparticipant { role: \"Die\" }\n" + tail);
-  EXPECT_NE(sceneError("name: \"t\"\nparticipant { role: \"a\" }\nparticipant { role: \"a\" }\n" + tail)
-                .find("scene.textproto:3:15: role 'a' is used twice"),
-            std::string::npos);
+  EXPECT_NE(
+      sceneError("name: \"t\"\nparticipant { role: \"a\" }\nparticipant { role: \"a\" }\n" + tail)
+          .find("scene.textproto:3:15: role 'a' is used twice"),
+      std::string::npos);
 }
 
 // The sheet's faces are interface surfaces when a contact pair names them by its own role.

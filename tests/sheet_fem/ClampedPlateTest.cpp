@@ -33,7 +33,8 @@ double mindlinCentreDeflection(double p, double a, double t) {
 // One small pressure increment from the flat state: the linear response (w0/t ~ 1e-5, so the
 // geometric nonlinearity is ~1e-10 relative).
 double linearCentreDeflection(double a, double t, int elements, double p) {
-  SheetModel model = test::sheetModel(test::elasticPlateScene(a, t, elements, FollowerPressureControl::Pressure));
+  SheetModel model =
+      test::sheetModel(test::elasticPlateScene(a, t, elements, FollowerPressureControl::Pressure));
   IncrementLoad load;
   load.increment = 1;
   load.pressure_increment = p;
@@ -96,7 +97,8 @@ TEST(ClampedPlate, ThinPlateHasNoShearLocking) {
 //      moderate-rotation von Karman strains differ from the exact ones by O(w'^2) ~ 2e-3).
 TEST(ClampedPlate, LargeDeflectionWithImmovableEdge) {
   const double a = 50, t = 0.5;
-  SheetModel model = test::sheetModel(test::elasticPlateScene(a, t, 33, FollowerPressureControl::PoleRise));
+  SheetModel model =
+      test::sheetModel(test::elasticPlateScene(a, t, 33, FollowerPressureControl::PoleRise));
   IncrementLoad trial;
   trial.control_increment = t / 50;
   const std::vector<double> w = {0.5 * t, 1.0 * t, 1.5 * t, 2.0 * t};

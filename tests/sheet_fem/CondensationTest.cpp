@@ -1,7 +1,7 @@
 // The sheet as a coupled participant with interface DOFs (bottom and top faces): the Schur
 // complement condensation against the uncondensed solve, the lever arm in G, the surfaces.
-#include "base/ResidualForceCorrection.hpp"
 #include <gtest/gtest.h>
+#include "base/ResidualForceCorrection.hpp"
 
 #include <cmath>
 

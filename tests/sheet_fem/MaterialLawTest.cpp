@@ -20,8 +20,8 @@ ElastoplasticMaterial al1060() {
   return m;
 }
 
-// Reference: eq. (9) evaluated by hand; sigma_s = 163 * 0.0055^0.27 = 40.0 (docs/architecture.md, scene A).
-// Tolerances: 1e-12 relative (closed form), 0.05 MPa on the rounded table value.
+// Reference: eq. (9) evaluated by hand; sigma_s = 163 * 0.0055^0.27 = 40.0 (docs/architecture.md,
+// scene A). Tolerances: 1e-12 relative (closed form), 0.05 MPa on the rounded table value.
 TEST(SwiftHardening, ClosedFormSlopeAndInverse) {
   const SwiftHardening s(std::get<SwiftHardeningParameters>(al1060().hardening));
   EXPECT_NEAR(s.initialYieldStress(), 40.0, 0.05);

@@ -1,8 +1,8 @@
 // Google Benchmark of the sheet: one static-explicit increment of the hydraulic bulge (condense,
 // recover, commit) in a plastic state, at 33 (scene A) and 132 (H6, 4x) elements, and the
 // whole bulge to h = 30 at 33 elements.
-#include "base/ResidualForceCorrection.hpp"
 #include <benchmark/benchmark.h>
+#include "base/ResidualForceCorrection.hpp"
 
 #include "SheetTestDriver.hpp"
 
@@ -10,7 +10,8 @@ namespace flexdie {
 namespace {
 
 void BM_BulgeIncrement(benchmark::State& state) {
-  SheetModel model = test::sheetModel(test::al1060Scene(FollowerPressureControl::PoleRise, state.range(0)));
+  SheetModel model =
+      test::sheetModel(test::al1060Scene(FollowerPressureControl::PoleRise, state.range(0)));
   IncrementLoad trial;
   trial.control_increment = 0.2;
   test::driveLone(model, trial, "h", {10.0});

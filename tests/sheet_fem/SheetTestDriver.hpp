@@ -4,13 +4,13 @@
 // a reported value).
 #pragma once
 
-#include "base/ResidualForceCorrection.hpp"
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
 #include <string>
 #include <vector>
+#include "base/ResidualForceCorrection.hpp"
 
 #include "base/SceneParameters.hpp"
 #include "base/SheetParameters.hpp"
@@ -27,7 +27,8 @@ inline SheetModel sheetModel(const SheetScene& scene) {
   return SheetModel(scene.sheet, scene);
 }
 
-// Scene A's sheet (docs/architecture.md): Al1060, a = 50, t0 = 1, 33 elements, clamped, symmetry axis.
+// Scene A's sheet (docs/architecture.md): Al1060, a = 50, t0 = 1, 33 elements, clamped, symmetry
+// axis.
 inline SheetScene al1060Scene(FollowerPressureControl control, int elements = 33) {
   SheetScene scene;
   scene.name = "al1060_hydraulic_bulge";

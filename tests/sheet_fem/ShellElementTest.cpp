@@ -6,8 +6,8 @@
 #include <cmath>
 #include <numbers>
 
-#include "sheet_fem/FollowerPressureLoad.hpp"
 #include "base/GaussLegendreRule.hpp"
+#include "sheet_fem/FollowerPressureLoad.hpp"
 #include "sheet_fem/MindlinShellElement.hpp"
 
 namespace flexdie {
