@@ -5,6 +5,7 @@ add_executable(test_die_efgm
   DieModelTest.cpp
   GalerkinPatchTest.cpp
   LameCylinderTest.cpp
+  StabilizedNodalPatchTest.cpp
   StabilizedNodalQuadratureTest.cpp
   MaterialLawTest.cpp
   MlsShapeFunctionsTest.cpp
