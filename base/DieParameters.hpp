@@ -4,7 +4,7 @@
 // stated as [min, max]; the reader rejects anything outside with file:line:column.
 #pragma once
 
-#include <optional>
+#include <variant>
 
 namespace flexdie {
 
@@ -23,6 +23,9 @@ struct MooneyRivlinMaterial {
   // U(J) = kappa/2 (J - 1)^2 (Quadratic) or kappa/4 (J^2 - 1 - 2 ln J) (SimoTaylor).
   enum class Volumetric { Quadratic, SimoTaylor } volumetric = Volumetric::Quadratic;
 };
+
+// The die's material law: exactly one (die_efgm/DieMaterialFactory.hpp, makeDieMaterialLaw).
+using DieMaterialParameters = std::variant<HypoelasticMaterial, MooneyRivlinMaterial>;
 
 enum class MlsBasis { Linear, Quadratic };
 enum class MlsWeight { CubicSpline, QuarticSpline };
@@ -59,8 +62,7 @@ struct DieParameters {
   double height = 0;          // [mm], (0, inf)
   int nodes_radial = 0;       // [2, 10000]
   int nodes_axial = 0;        // [2, 10000]
-  std::optional<HypoelasticMaterial> hypoelastic;     // exactly one of the two
-  std::optional<MooneyRivlinMaterial> mooney_rivlin;
+  DieMaterialParameters material;
   MeshfreeParameters meshfree;
   CloudPerturbation perturbation;
   // Penalty for the essential conditions (eq. 17, alpha term), relative to the die's own

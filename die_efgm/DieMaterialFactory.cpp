@@ -1,16 +1,22 @@
 #include "die_efgm/DieMaterialFactory.hpp"
 
-#include "base/Error.hpp"
+#include <variant>
+
 #include "die_efgm/HypoelasticJaumann.hpp"
 #include "die_efgm/MooneyRivlin.hpp"
 
 namespace flexdie {
 
-std::unique_ptr<const DieMaterialLaw> makeDieMaterialLaw(const DieParameters& die) {
-  if (die.hypoelastic.has_value() == die.mooney_rivlin.has_value())
-    throw UserError("die needs exactly one material: hypoelastic or mooney_rivlin");
-  if (die.hypoelastic) return std::make_unique<HypoelasticJaumann>(*die.hypoelastic);
-  return std::make_unique<MooneyRivlin>(*die.mooney_rivlin);
+std::unique_ptr<const DieMaterialLaw> makeDieMaterialLaw(const DieMaterialParameters& parameters) {
+  struct Make {
+    std::unique_ptr<const DieMaterialLaw> operator()(const HypoelasticMaterial& m) const {
+      return std::make_unique<HypoelasticJaumann>(m);
+    }
+    std::unique_ptr<const DieMaterialLaw> operator()(const MooneyRivlinMaterial& m) const {
+      return std::make_unique<MooneyRivlin>(m);
+    }
+  };
+  return std::visit(Make{}, parameters);
 }
 
 }  // namespace flexdie

@@ -1,6 +1,7 @@
-// The die's material law from the scene (DieParameters, filled by protocol/DieBlock): exactly
-// one of `hypoelastic` (HypoelasticJaumann) and `mooney_rivlin` (MooneyRivlin). The one place
-// that knows which laws exist: a new law adds its file, its schema field and a line here.
+// The die's material law from the scene's choice (DieParameters::material, filled by
+// protocol/DieBlock): HypoelasticJaumann or MooneyRivlin. The one place that knows which laws
+// exist: a new law adds its file, its schema field, its alternative in DieMaterialParameters,
+// its block in protocol/DieBlock and an overload here.
 #pragma once
 
 #include <memory>
@@ -10,6 +11,6 @@
 
 namespace flexdie {
 
-std::unique_ptr<const DieMaterialLaw> makeDieMaterialLaw(const DieParameters& die);
+std::unique_ptr<const DieMaterialLaw> makeDieMaterialLaw(const DieMaterialParameters& parameters);
 
 }  // namespace flexdie

@@ -8,31 +8,37 @@ namespace {
 
 using namespace scene_reader;
 
+// The die's material oneof (proto/die.proto): one block per law.
+DieMaterialParameters readMaterial(const SceneReader& in, const Node& node) {
+  if (in.has(node, "hypoelastic")) {
+    const Node m = in.child(node, "hypoelastic");
+    return HypoelasticMaterial{in.number(m, "young_modulus", kPositive),
+                               in.number(m, "poisson_ratio", {-1, 0.5, true, true})};
+  }
+  if (!in.has(node, "mooney_rivlin"))
+    in.fail(node.location,
+            node.path + ": missing material block, hypoelastic { ... } or mooney_rivlin { ... }");
+  const Node m = in.child(node, "mooney_rivlin");
+  MooneyRivlinMaterial mr;
+  mr.C10 = in.number(m, "c10", {0, kInf});
+  mr.C01 = in.number(m, "c01", {0, kInf});
+  mr.bulk_modulus = in.number(m, "bulk_modulus", kPositive);
+  mr.volumetric = in.enumeration(m, "volumetric", die::MooneyRivlinMaterial::QUADRATIC) ==
+                          die::MooneyRivlinMaterial::SIMO_TAYLOR
+                      ? MooneyRivlinMaterial::Volumetric::SimoTaylor
+                      : MooneyRivlinMaterial::Volumetric::Quadratic;
+  if (!(mr.C10 + mr.C01 > 0))
+    in.fail(m.location, node.path + ".mooney_rivlin: c10 + c01 must be > 0");
+  return mr;
+}
+
 DieParameters readDie(const SceneReader& in, const Node& node) {
   DieParameters d;  // defaults live in the struct (base/DieParameters.hpp)
   d.radius = in.number(node, "radius", kPositive);
   d.height = in.number(node, "height", kPositive);
   d.nodes_radial = in.integer(node, "nodes_radial", {2, 10000});
   d.nodes_axial = in.integer(node, "nodes_axial", {2, 10000});
-  if (in.has(node, "hypoelastic")) {
-    const Node m = in.child(node, "hypoelastic");
-    d.hypoelastic = HypoelasticMaterial{in.number(m, "young_modulus", kPositive),
-                                        in.number(m, "poisson_ratio", {-1, 0.5, true, true})};
-  } else if (in.has(node, "mooney_rivlin")) {
-    const Node m = in.child(node, "mooney_rivlin");
-    MooneyRivlinMaterial mr;
-    mr.C10 = in.number(m, "c10", {0, kInf});
-    mr.C01 = in.number(m, "c01", {0, kInf});
-    mr.bulk_modulus = in.number(m, "bulk_modulus", kPositive);
-    mr.volumetric = in.enumeration(m, "volumetric", die::MooneyRivlinMaterial::QUADRATIC) ==
-                            die::MooneyRivlinMaterial::SIMO_TAYLOR
-                        ? MooneyRivlinMaterial::Volumetric::SimoTaylor
-                        : MooneyRivlinMaterial::Volumetric::Quadratic;
-    if (!(mr.C10 + mr.C01 > 0)) in.fail(m.location, node.path + ".mooney_rivlin: c10 + c01 must be > 0");
-    d.mooney_rivlin = mr;
-  } else {
-    in.fail(node.location, node.path + ": missing material block, hypoelastic { ... } or mooney_rivlin { ... }");
-  }
+  d.material = readMaterial(in, node);
   if (in.has(node, "meshfree")) {
     const Node m = in.child(node, "meshfree");
     auto& mf = d.meshfree;

@@ -36,9 +36,9 @@ test::DieScene blockScene(bool confined, bool mooney_rivlin,
   die.nodes_radial = 6;
   die.nodes_axial = 6;
   if (mooney_rivlin)
-    die.mooney_rivlin = MooneyRivlinMaterial{4.0, 1.0, 2000.0};
+    die.material = MooneyRivlinMaterial{4.0, 1.0, 2000.0};
   else
-    die.hypoelastic = HypoelasticMaterial{10.0, 0.49};
+    die.material = HypoelasticMaterial{10.0, 0.49};
   die.container_wall = confined;
   die.meshfree.integration = integration;
   scene.die = die;
@@ -166,7 +166,7 @@ TEST(BlockCompression, HypoelasticVersusMooneyRivlinCurve) {
                nu = (3 * kappa - 2 * G) / (2 * (3 * kappa + G));
   const std::vector<double> strains = {0.05, 0.1, 0.2, 0.3, 0.4};
   test::DieScene hypo_scene = blockScene(false, false);
-  hypo_scene.die.hypoelastic = HypoelasticMaterial{E, nu};
+  hypo_scene.die.material = HypoelasticMaterial{E, nu};
   DieModel hypo = test::dieModel(hypo_scene);
   DieModel mr = test::dieModel(blockScene(false, true));
   int increments = 0;

@@ -309,18 +309,17 @@ TEST(DieModel, SceneBAndHardVariantsRunCleanly) {
   std::vector<std::pair<std::string, test::DieScene>> cases;
   test::DieScene b = sceneA(26, 21);
   b.die.radius = 45.0;
-  b.die.hypoelastic.reset();
-  b.die.mooney_rivlin = MooneyRivlinMaterial{4.0, 1.0, 2000.0};
+  b.die.material = MooneyRivlinMaterial{4.0, 1.0, 2000.0};
   cases.emplace_back("scene B", b);
   test::DieScene h1 = sceneA();
-  h1.die.hypoelastic->nu = 0.4999;
+  std::get<HypoelasticMaterial>(h1.die.material).nu = 0.4999;
   cases.emplace_back("H1 nu 0.4999", h1);
   test::DieScene h4 = sceneA();
   h4.die.perturbation.fraction = 0.3;
   h4.die.perturbation.seed = 2026;
   cases.emplace_back("H4 30 % perturbation", h4);
   test::DieScene h5 = sceneA();
-  h5.die.hypoelastic->E = 1.0;
+  std::get<HypoelasticMaterial>(h5.die.material).E = 1.0;
   cases.emplace_back("H5 E = 1", h5);
   for (auto& [name, scene] : cases) {
     DieModel die = test::dieModel(scene);
@@ -407,10 +406,10 @@ TEST(DieModel, TooSmallSupportsStopWithADiagnostic) {
 }
 
 TEST(DieModel, AnInvalidDieIsAUserError) {
-  test::DieScene scene;  // no geometry, no material
+  test::DieScene scene;  // no geometry, a material without moduli
   EXPECT_THROW({ DieModel die = test::dieModel(scene); }, UserError);
   scene = sceneA();
-  scene.die.mooney_rivlin = MooneyRivlinMaterial{4.0, 1.0, 2000.0};  // two materials
+  scene.die.material = MooneyRivlinMaterial{4.0, 0.0, 0.0};  // no bulk modulus
   EXPECT_THROW({ DieModel die = test::dieModel(scene); }, UserError);
 }
 

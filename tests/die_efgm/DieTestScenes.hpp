@@ -26,7 +26,7 @@ inline DieScene sceneADie(int nodes_radial = 24, int nodes_axial = 19) {
   die.height = 40.0;
   die.nodes_radial = nodes_radial;
   die.nodes_axial = nodes_axial;
-  die.hypoelastic = HypoelasticMaterial{10.0, 0.49};
+  die.material = HypoelasticMaterial{10.0, 0.49};
   scene.die = die;
   return scene;
 }

@@ -92,7 +92,8 @@ TEST(SceneLoader, SceneAHoldsTheNumbersOfScenesMd) {
   EXPECT_TRUE(a.participants[0].command.empty());  // the default, {bin}/flexdie-sheet
   const SheetParameters sheet = readSheetBlock(kSceneA, "sheet");
   const DieParameters die = readDieBlock(kSceneA, "die");
-  ASSERT_TRUE(die.mooney_rivlin);
+  const auto* mr = std::get_if<MooneyRivlinMaterial>(&die.material);
+  ASSERT_NE(mr, nullptr);
   EXPECT_EQ(sheet.elements, 33);
   EXPECT_DOUBLE_EQ(sheet.material.E, 69800.0);
   const auto& swift = std::get<SwiftHardeningParameters>(sheet.material.hardening);
@@ -102,10 +103,10 @@ TEST(SceneLoader, SceneAHoldsTheNumbersOfScenesMd) {
   EXPECT_EQ(die.nodes_radial * die.nodes_axial, 456);
   // E = 10, nu = 0.49 as a neo-Hookean solid: C10 = E / (4 (1 + nu)), C01 = 0,
   // K = E / (3 (1 - 2 nu)); the scene file gives them to 10 digits.
-  EXPECT_NEAR(die.mooney_rivlin->C10, 10.0 / (4 * 1.49), 1e-9);
-  EXPECT_EQ(die.mooney_rivlin->C01, 0.0);
-  EXPECT_NEAR(die.mooney_rivlin->bulk_modulus, 10.0 / (3 * 0.02), 1e-6);
-  EXPECT_EQ(die.mooney_rivlin->volumetric, MooneyRivlinMaterial::Volumetric::SimoTaylor);
+  EXPECT_NEAR(mr->C10, 10.0 / (4 * 1.49), 1e-9);
+  EXPECT_EQ(mr->C01, 0.0);
+  EXPECT_NEAR(mr->bulk_modulus, 10.0 / (3 * 0.02), 1e-6);
+  EXPECT_EQ(mr->volumetric, MooneyRivlinMaterial::Volumetric::SimoTaylor);
   EXPECT_DOUBLE_EQ(die.wall_surface_depth, 10.0);
   ASSERT_EQ(a.contacts.size(), 2u);
   EXPECT_EQ(a.contacts[1].slave, "die.wall");
@@ -119,9 +120,10 @@ TEST(SceneLoader, SceneAHoldsTheNumbersOfScenesMd) {
   const SceneParameters b = loadScene(scene_b);
   const DieParameters b_die = readDieBlock(scene_b, "die");
   const SheetParameters b_sheet = readSheetBlock(scene_b, "sheet");
-  ASSERT_TRUE(b_die.mooney_rivlin);
-  EXPECT_DOUBLE_EQ(b_die.mooney_rivlin->C10, 4.0);
-  EXPECT_DOUBLE_EQ(b_die.mooney_rivlin->bulk_modulus, 2000.0);
+  const auto* b_mr = std::get_if<MooneyRivlinMaterial>(&b_die.material);
+  ASSERT_NE(b_mr, nullptr);
+  EXPECT_DOUBLE_EQ(b_mr->C10, 4.0);
+  EXPECT_DOUBLE_EQ(b_mr->bulk_modulus, 2000.0);
   EXPECT_EQ(b_die.nodes_radial * b_die.nodes_axial, 546);
   EXPECT_EQ(b_sheet.elements, 51);
   EXPECT_TRUE(b_sheet.top_face_contact);
