@@ -9,6 +9,7 @@ add_library(flexdie_die_efgm
   DieCondensation.cpp
   DieMaterialFactory.cpp
   DieModel.cpp
+  DieNodalOutput.cpp
   HypoelasticJaumann.cpp
   MlsShapeFunctions.cpp
   MooneyRivlin.cpp

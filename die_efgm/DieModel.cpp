@@ -1,17 +1,13 @@
 #include "die_efgm/DieModel.hpp"
 
-#include "base/VtkPolyData.hpp"
-
-#include <chrono>
-
 #include <algorithm>
-#include <fstream>
+#include <chrono>
 #include <limits>
 #include <numbers>
 
 #include "base/Error.hpp"
-#include "die_efgm/AxisymmetricVoigt.hpp"
 #include "die_efgm/DieMaterialFactory.hpp"
+#include "die_efgm/DieNodalOutput.hpp"
 
 namespace flexdie {
 
@@ -40,9 +36,9 @@ double polygonVolume(const std::vector<Eigen::Vector2d>& ring) {
 DieModel::DieModel(const DieParameters& die, const SceneParameters& scene)
     : parameters_(checked(die)), write_vtk_(scene.output.vtk) {
   const RectangleDomain domain{0.0, parameters_.radius, 0.0, parameters_.height};
-  body_ = std::make_unique<EfgSolidBody>(
-      domain, parameters_.nodes_radial, parameters_.nodes_axial, parameters_.meshfree,
-      parameters_.perturbation, makeDieMaterialLaw(parameters_.material));
+  body_ = std::make_unique<EfgSolidBody>(domain, parameters_.nodes_radial, parameters_.nodes_axial,
+                                         parameters_.meshfree, parameters_.perturbation,
+                                         makeDieMaterialLaw(parameters_.material));
   const double factor = parameters_.boundary_penalty_factor;
   if (parameters_.symmetry_axis) axis_ = body_->addPenalty(DomainSide::Inner, 0, factor);
   if (parameters_.container_wall) wall_ = body_->addPenalty(DomainSide::Outer, 0, factor);
@@ -332,54 +328,7 @@ Summary DieModel::summary() const {
 // point (with nodal integration: its own point's strain and the recovered stress,
 // EfgSolidBody::recoveredStress).
 void DieModel::writeOutput(const OutputRequest& request) {
-  const std::string path = request.folder + "/die_" + request.tag + ".csv";
-  std::ofstream out(path);
-  if (!out) throw UserError("die: cannot write " + path);
-  out.precision(10);
-  out << "node,r0,z0,r,z,u_r,u_z,sigma_rr,sigma_zz,sigma_tt,sigma_rz,equivalent_strain\n";
-  const NodeCloud& cloud = body_->cloud();
-  const int cells_r = body_->cellsRadial(), cells_z = body_->cellsAxial();
-  // Points of each background cell (points are laid out cell by cell).
-  std::vector<std::vector<int>> cell_points(size_t(cells_r) * cells_z);
-  for (size_t q = 0; q < body_->points().size(); ++q)
-    cell_points[body_->points()[q].cell].push_back(int(q));
-  Eigen::Matrix2Xd current(2, cloud.size()), displacement(2, cloud.size());
-  Eigen::VectorXd strain(cloud.size()), srr(cloud.size()), szz(cloud.size()), stt(cloud.size()),
-      srz(cloud.size()), mises(cloud.size());
-  for (int node = 0; node < cloud.size(); ++node) {
-    const Eigen::Vector2d X = cloud.position(node);
-    const Eigen::Vector2d u =
-        body_->displacementAt(body_->shapeFunctions().evaluate(X, false, "die output node"));
-    int nearest = -1;
-    for (int q : cell_points[size_t(body_->cellOfNode(node))])
-      if (nearest < 0 ||
-          (body_->points()[q].X - X).squaredNorm() < (body_->points()[nearest].X - X).squaredNorm())
-        nearest = q;
-    FLEXDIE_ASSERT(nearest >= 0, "die output: no material point in the node's cell");
-    const MaterialPoint& p = body_->points()[size_t(nearest)];
-    const Eigen::Vector4d s =
-        voigt::fromTensor(body_->nodalIntegration() ? body_->recoveredStress(node).sigma : p.sigma);
-    out << node << ',' << X(0) << ',' << X(1) << ',' << X(0) + u(0) << ',' << X(1) + u(1) << ','
-        << u(0) << ',' << u(1) << ',' << s(0) << ',' << s(1) << ',' << s(2) << ',' << s(3) << ','
-        << p.equivalent_strain << '\n';
-    current.col(node) = X + u;
-    displacement.col(node) = u;
-    srr[node] = s(0), szz[node] = s(1), stt[node] = s(2), srz[node] = s(3);
-    strain[node] = p.equivalent_strain;
-    const double mean = (s(0) + s(1) + s(2)) / 3;
-    mises[node] = std::sqrt(1.5 * ((s(0) - mean) * (s(0) - mean) + (s(1) - mean) * (s(1) - mean) +
-                                   (s(2) - mean) * (s(2) - mean) + 2 * s(3) * s(3)));
-  }
-  if (!out) throw UserError("die: writing " + path + " failed");
-  VtkPolyData vtk(current, VtkPolyData::Topology::Vertices);
-  vtk.addVector("displacement", displacement);
-  vtk.addScalar("sigma_rr", srr);
-  vtk.addScalar("sigma_zz", szz);
-  vtk.addScalar("sigma_tt", stt);
-  vtk.addScalar("sigma_rz", srz);
-  vtk.addScalar("von_mises", mises);
-  vtk.addScalar("equivalent_strain", strain);
-  if (write_vtk_) vtk.write(request.folder + "/die_" + request.tag + ".vtp");
+  writeDieNodalOutput(*body_, request.folder, request.tag, write_vtk_);
 }
 
 }  // namespace flexdie

@@ -53,8 +53,7 @@ class DieModel final : public CoupledParticipant {
   void revertCorrection() override;
   double residualNorm() override { return outOfBalanceNorm(); }
   Summary currentSummary() const override { return summary(); }
-  // <folder>/die_<tag>.csv: per node the reference and current position, the physical
-  // displacement u^h(X_I), and the stress and equivalent strain of the nearest material point.
+  // <folder>/die_<tag>.csv (and .vtp with output.vtk): the per-node fields (DieNodalOutput).
   void writeOutput(const OutputRequest& request) override;
 
   // Inspection (tests, benchmarks, diagnostics).
