@@ -10,16 +10,16 @@ namespace flexdie {
 
 // Hypoelastic, updated Lagrangian rate form with the Jaumann rate.
 struct HypoelasticMaterial {
-  double E = 0;     // [MPa], (0, inf)
-  double nu = 0;    // (-1, 0.5)
+  double E = 0;   // [MPa], (0, inf)
+  double nu = 0;  // (-1, 0.5)
 };
 
 // Two-term Mooney-Rivlin with a volumetric penalty:
 // W = C10 (I1bar - 3) + C01 (I2bar - 3) + kappa/2 (J - 1)^2.
 struct MooneyRivlinMaterial {
-  double C10 = 0;            // [MPa]
-  double C01 = 0;            // [MPa]
-  double bulk_modulus = 0;   // kappa [MPa], (0, inf)
+  double C10 = 0;           // [MPa]
+  double C01 = 0;           // [MPa]
+  double bulk_modulus = 0;  // kappa [MPa], (0, inf)
   // U(J) = kappa/2 (J - 1)^2 (Quadratic) or kappa/4 (J^2 - 1 - 2 ln J) (SimoTaylor).
   enum class Volumetric { Quadratic, SimoTaylor } volumetric = Volumetric::Quadratic;
 };
@@ -34,10 +34,10 @@ enum class DieIntegration { BackgroundCells, StabilizedNodal };
 struct MeshfreeParameters {
   MlsBasis basis = MlsBasis::Linear;
   MlsWeight weight = MlsWeight::CubicSpline;
-  double dilation = 2.0;                   // support radius / local nodal spacing, [1.0, 5.0]
+  double dilation = 2.0;  // support radius / local nodal spacing, [1.0, 5.0]
   DieIntegration integration = DieIntegration::BackgroundCells;
-  int gauss_order = 3;                     // Gauss points per direction per cell, [1, 6]
-  double moment_condition_limit = 1e12;    // stop when cond(A) exceeds this, [1e4, 1e16]
+  int gauss_order = 3;                   // Gauss points per direction per cell, [1, 6]
+  double moment_condition_limit = 1e12;  // stop when cond(A) exceeds this, [1e4, 1e16]
   // Remedy against volumetric locking: the volumetric strain (hypoelastic) or the Jacobian
   // (Mooney-Rivlin, F-bar) is projected onto a constant per background cell (B-bar, mean
   // dilatation). Off only to demonstrate locking.
@@ -53,15 +53,15 @@ struct MeshfreeParameters {
 };
 
 struct CloudPerturbation {
-  double fraction = 0;   // of the nodal spacing, [0, 0.45]
+  double fraction = 0;  // of the nodal spacing, [0, 0.45]
   unsigned seed = 1;
 };
 
 struct DieParameters {
-  double radius = 0;          // [mm], (0, inf)
-  double height = 0;          // [mm], (0, inf)
-  int nodes_radial = 0;       // [2, 10000]
-  int nodes_axial = 0;        // [2, 10000]
+  double radius = 0;     // [mm], (0, inf)
+  double height = 0;     // [mm], (0, inf)
+  int nodes_radial = 0;  // [2, 10000]
+  int nodes_axial = 0;   // [2, 10000]
   DieMaterialParameters material;
   MeshfreeParameters meshfree;
   CloudPerturbation perturbation;
@@ -70,7 +70,7 @@ struct DieParameters {
   // the die material, h the nominal nodal spacing (the relative constraint violation is then
   // about 1/factor of the strain), [1, 1e12].
   double boundary_penalty_factor = 1e4;
-  bool container_wall = true;   // u_r = 0 at r = radius, frictionless
+  bool container_wall = true;  // u_r = 0 at r = radius, frictionless
   // The wall-face nodes less than this depth [mm] below the top corner are interface points
   // ("die.wall", top down), [0, height]; 0: none.
   double wall_surface_depth = 0;
@@ -81,9 +81,9 @@ struct DieParameters {
   // Increments that reuse the last factorised tangent K' (and its condensed S) before a new one
   // is assembled, [0, 10]; 0: a new tangent every increment (DieModel::condense).
   int tangent_reuse = 0;
-  bool piston = true;           // u_z = stroke at z = 0, frictionless
-  bool symmetry_axis = true;    // u_r = 0 at r = 0
-  double strain_increment_limit = 0.002;   // r2 of the die
+  bool piston = true;                     // u_z = stroke at z = 0, frictionless
+  bool symmetry_axis = true;              // u_r = 0 at r = 0
+  double strain_increment_limit = 0.002;  // r2 of the die
   // r2 from each background cell's volume-mean strain increment (the paper's "for each
   // element") instead of the largest one at any integration point (default, stricter).
   bool strain_increment_cell_mean = false;

@@ -43,14 +43,17 @@ DieParameters readDie(const SceneReader& in, const Node& node) {
     const Node m = in.child(node, "meshfree");
     auto& mf = d.meshfree;
     mf.basis = in.enumeration(m, "basis", die::Meshfree::LINEAR) == die::Meshfree::QUADRATIC
-                   ? MlsBasis::Quadratic : MlsBasis::Linear;
-    mf.weight = in.enumeration(m, "weight", die::Meshfree::CUBIC_SPLINE) ==
-                        die::Meshfree::QUARTIC_SPLINE
-                    ? MlsWeight::QuarticSpline : MlsWeight::CubicSpline;
+                   ? MlsBasis::Quadratic
+                   : MlsBasis::Linear;
+    mf.weight =
+        in.enumeration(m, "weight", die::Meshfree::CUBIC_SPLINE) == die::Meshfree::QUARTIC_SPLINE
+            ? MlsWeight::QuarticSpline
+            : MlsWeight::CubicSpline;
     mf.dilation = in.number(m, "dilation", {1.0, 5.0}, mf.dilation);
     mf.integration = in.enumeration(m, "integration", die::Meshfree::BACKGROUND_CELLS) ==
                              die::Meshfree::STABILIZED_NODAL
-                         ? DieIntegration::StabilizedNodal : DieIntegration::BackgroundCells;
+                         ? DieIntegration::StabilizedNodal
+                         : DieIntegration::BackgroundCells;
     mf.gauss_order = in.integer(m, "gauss_order", {1, 6}, mf.gauss_order);
     mf.volumetric_projection = in.flag(m, "volumetric_projection", mf.volumetric_projection);
     mf.cell_intervals = in.integer(m, "cell_intervals", {1, 4}, mf.cell_intervals);
@@ -59,16 +62,20 @@ DieParameters readDie(const SceneReader& in, const Node& node) {
   if (in.has(node, "perturbation")) {
     const Node p = in.child(node, "perturbation");
     d.perturbation.fraction = in.number(p, "fraction", {0, 0.45});
-    d.perturbation.seed = static_cast<unsigned>(in.number(p, "seed", {0, 4294967295.0}, d.perturbation.seed));
+    d.perturbation.seed =
+        static_cast<unsigned>(in.number(p, "seed", {0, 4294967295.0}, d.perturbation.seed));
   }
-  d.boundary_penalty_factor = in.number(node, "boundary_penalty_factor", {1, 1e12}, d.boundary_penalty_factor);
+  d.boundary_penalty_factor =
+      in.number(node, "boundary_penalty_factor", {1, 1e12}, d.boundary_penalty_factor);
   d.container_wall = in.flag(node, "container_wall", d.container_wall);
   d.wall_surface_depth = in.number(node, "wall_surface_depth", {0, d.height}, d.wall_surface_depth);
   d.interface_shift = in.number(node, "interface_shift", {0, 100}, d.interface_shift);
   d.tangent_reuse = in.integer(node, "tangent_reuse", {0, 10}, d.tangent_reuse);
   d.piston = in.flag(node, "piston", d.piston);
-  d.strain_increment_limit = in.number(node, "strain_increment_limit", {1e-6, 0.1}, d.strain_increment_limit);
-  d.strain_increment_cell_mean = in.flag(node, "strain_increment_cell_mean", d.strain_increment_cell_mean);
+  d.strain_increment_limit =
+      in.number(node, "strain_increment_limit", {1e-6, 0.1}, d.strain_increment_limit);
+  d.strain_increment_cell_mean =
+      in.flag(node, "strain_increment_cell_mean", d.strain_increment_cell_mean);
   return d;
 }
 
