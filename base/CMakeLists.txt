@@ -6,6 +6,8 @@ add_library(flexdie_base
   ParticipantResponder.cpp
   ProcessMemory.cpp
   SparseSolver.cpp
+  StateArchive.cpp
+  StateFile.cpp
   SupernodalCholesky.cpp
   VtkPolyData.cpp
 )

@@ -107,6 +107,9 @@ struct CorrectionSystem {
 using Summary = std::map<std::string, double>;
 
 // An output the coupler asks for after a commit (e.g. a profile at a reported bulge height).
+class StateWriter;  // base/StateArchive.hpp
+class StateReader;
+
 struct OutputRequest {
   std::string tag;               // e.g. "h19.5"
   std::string folder;            // output folder of the run
@@ -143,6 +146,15 @@ class CoupledParticipant {
   virtual double residualNorm() { return condenseCorrection().residual_norm; }
   // The summary of the current state (after the iteration); empty: commit()'s still holds.
   virtual Summary currentSummary() const { return {}; }
+
+  // Checkpoint and restart (docs/protocol.md, "Checkpoint and restart"): everything that
+  // determines the participant's future answers, written exactly (base/StateArchive.hpp) between
+  // the end of an increment (commit, or the end of its equilibrium iteration) and the next
+  // condense(); restoreState() of that stream on a participant built from the same scene gives
+  // bitwise the same answers from then on. The default: a participant without checkpoints.
+  virtual bool savesState() const { return false; }
+  virtual void saveState(StateWriter& /*out*/) const {}
+  virtual void restoreState(StateReader& /*in*/) {}
 };
 
 }  // namespace flexdie

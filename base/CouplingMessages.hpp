@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "base/CoupledParticipant.hpp"
+#include "base/StateFile.hpp"
 
 namespace flexdie {
 
@@ -30,6 +31,9 @@ struct CommitOrder {
   Eigen::VectorXd contact_forces;        // 2 m total contact forces [N]; empty: no contact
   bool equilibrium_iteration = false;
   std::optional<IncrementLoad> next;     // the run goes on: condense increment k + 1 at once
+  // Non-empty (only without equilibrium_iteration): write the committed state to this file
+  // before condensing `next` (docs/protocol.md, "Checkpoint and restart").
+  std::string checkpoint_file;
 };
 
 // One equilibrium correction, applied in full. `last`: no correction follows, the answer carries
@@ -39,6 +43,7 @@ struct CorrectionIncrement {
   Eigen::VectorXd contact_forces;  // 2 m total contact forces after it [N]; empty: no contact
   bool last = false;
   std::optional<IncrementLoad> next;  // only with last
+  std::string checkpoint_file;        // only with next: as CommitOrder's, of the corrected state
 };
 
 // The end of an equilibrium iteration. Answered by a CommittedAnswer.
@@ -47,6 +52,7 @@ struct SettleOrder {
   Eigen::VectorXd contact_forces;  // 2 m total contact forces [N]; empty: no contact
   std::vector<std::string> output_tags;
   std::optional<IncrementLoad> next;
+  std::string checkpoint_file;  // as CommitOrder's; replaces a file the last correction wrote
 };
 
 // Committed: the summary of the committed state, with the participant's time.* keys, and the
@@ -56,6 +62,7 @@ struct SettleOrder {
 struct CommittedAnswer {
   Summary summary;
   std::optional<CondensedSystem> next;
+  std::optional<StateFileInfo> checkpoint;  // the state file the order asked for, written
 };
 
 // Correction: the out-of-balance force of the current state, condensed (g, geometry and a new S

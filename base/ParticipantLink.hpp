@@ -40,6 +40,9 @@ class ParticipantLink {
 
   virtual const std::string& role() const = 0;
   virtual const std::string& software() const = 0;  // as the participant describes itself
+  // It writes checkpoints when an order names a checkpoint_file (docs/protocol.md, "Checkpoint
+  // and restart").
+  virtual bool savesState() const { return false; }
 
   // `increment`: the increment k the message belongs to (a `next` load is that of k + 1).
   virtual void postBegin(const IncrementLoad& load) = 0;  // of increment load.increment

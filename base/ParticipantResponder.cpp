@@ -4,6 +4,7 @@
 #include <utility>
 
 #include "base/Error.hpp"
+#include "base/StateArchive.hpp"
 
 namespace flexdie {
 namespace {
@@ -58,6 +59,7 @@ Recovery ParticipantResponder::recover(const InterfaceIncrement& answer) {
 std::variant<CommittedAnswer, CorrectionAnswer> ParticipantResponder::commit(
     const CommitOrder& order) {
   const auto start = std::chrono::steady_clock::now();
+  checkpoint_file_ = order.equilibrium_iteration ? std::string() : order.checkpoint_file;
   Summary summary = participant_.commit(order.r_min);
   if (order.contact_forces.size() > 0) {
     // The summary of the committed state with its contact forces (residual_norm).
@@ -83,6 +85,7 @@ std::variant<CommittedAnswer, CorrectionAnswer> ParticipantResponder::commit(
 CorrectionAnswer ParticipantResponder::correct(const CorrectionIncrement& correction_increment) {
   last_ = correction_increment.last;
   next_ahead_ = correction_increment.next;
+  checkpoint_file_ = correction_increment.next ? correction_increment.checkpoint_file : "";
   try {
     participant_.applyCorrection(correction_increment.dx);
   } catch (const NumericalBreakdown& breakdown) {
@@ -124,6 +127,7 @@ CorrectionAnswer ParticipantResponder::correction() {
 CommittedAnswer ParticipantResponder::settle(const SettleOrder& order) {
   next_ahead_.reset();
   ahead_ = false;
+  checkpoint_file_ = order.checkpoint_file;
   if (order.revert) participant_.revertCorrection();
   if (order.contact_forces.size() > 0) participant_.setContactForces(order.contact_forces);
   const auto output_start = std::chrono::steady_clock::now();
@@ -156,6 +160,14 @@ std::exception_ptr ParticipantResponder::fill(Summary summary,
   summary["time.transport_s"] = seconds_waiting_();
   out.summary = std::move(summary);
   out.next.reset();
+  out.checkpoint.reset();
+  if (!checkpoint_file_.empty()) {
+    if (!participant_.savesState())
+      throw UserError(role_ + ": this participant cannot write checkpoints");
+    StateWriter state(role_);
+    participant_.saveState(state);
+    out.checkpoint = writeStateFile(std::exchange(checkpoint_file_, {}), state.bytes());
+  }
   if (!next) return nullptr;
   IncrementLoad load = *next;
   load.increment = increment_ + 1;
@@ -184,6 +196,15 @@ std::exception_ptr ParticipantResponder::takeNextFailure() {
 
 void ParticipantResponder::writeOutput(const std::string& tag) {
   participant_.writeOutput({tag, output_folder_});
+}
+
+void ParticipantResponder::restore(const std::string& state_file) {
+  if (!participant_.savesState())
+    throw UserError(role_ + ": this participant has no checkpoints and cannot restart from " +
+                    state_file);
+  StateReader state(readStateFile(state_file), role_, state_file);
+  participant_.restoreState(state);
+  state.finish();
 }
 
 std::string ParticipantResponder::stopReason(const std::exception& failure) const {

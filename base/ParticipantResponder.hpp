@@ -37,6 +37,9 @@ class ParticipantResponder {
   CommittedAnswer settle(const SettleOrder& order);
   // The output of the current (last committed) state under `tag` (an Abort with output_tag).
   void writeOutput(const std::string& tag);
+  // Welcome with a state file (a restart): the participant's state restored from it; UserError
+  // naming the file when it is not this role's, truncated, or the participant has no checkpoints.
+  void restore(const std::string& state_file);
 
   // The failure of the `next` condensation of the last CommittedAnswer (null: none); from then
   // on increment() is that next increment.
@@ -78,6 +81,7 @@ class ParticipantResponder {
   Times times_;       // of increment_
   Times next_times_;  // of the increment condensed ahead
   std::exception_ptr next_failure_;
+  std::string checkpoint_file_;  // the order's, written by the next fill()
   // The equilibrium iteration of increment_.
   Summary summary_;                          // of the Commit, updated as it settles
   std::optional<IncrementLoad> next_ahead_;  // the last CorrectionIncrement's `next`

@@ -16,6 +16,7 @@ LocalParticipant::LocalParticipant(std::string role, CoupledParticipant& partici
                                    std::string output_folder, std::string software)
     : role_(role),
       software_(std::move(software)),
+      saves_state_(participant.savesState()),
       responder_(std::move(role), participant, std::move(output_folder),
                  [this] { return participant_waiting_s_; }) {}
 

@@ -26,6 +26,7 @@ class LocalParticipant final : public ParticipantLink {
 
   const std::string& role() const override { return role_; }
   const std::string& software() const override { return software_; }
+  bool savesState() const override { return saves_state_; }
 
   void postBegin(const IncrementLoad& load) override;
   CondensedSystem collectCondensed() override;
@@ -55,6 +56,7 @@ class LocalParticipant final : public ParticipantLink {
 
   std::string role_;
   std::string software_;
+  bool saves_state_;
   ParticipantResponder responder_;
   bool stopped_ = false;
   double participant_waiting_s_ = 0;

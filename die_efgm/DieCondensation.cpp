@@ -153,4 +153,33 @@ void DieCondensation::recover(const Eigen::VectorXd& d, Eigen::VectorXd& du,
   du = u0_ + Y_ * interface_force;
 }
 
+void DieCondensation::saveState(StateWriter& out) const {
+  out.putBool(condensed());
+  out.putBool(indefinite_);
+  if (!condensed()) return;
+  out.put(K_);
+  out.put(shift_);
+  out.putInt(static_cast<std::int64_t>(solver_.symmetry()));
+  out.put(S_);
+  out.put(Sp_);
+}
+
+void DieCondensation::restoreState(StateReader& in) {
+  const bool was_condensed = in.getBool();
+  indefinite_ = in.getBool();
+  if (!was_condensed) return;
+  const Eigen::SparseMatrix<double> K = in.getSparse();
+  const Eigen::VectorXd shift = in.getVector();
+  const auto symmetry = static_cast<Symmetry>(in.getInt());
+  S_ = in.getMatrix();
+  Sp_ = in.getMatrix();
+  in.check(K.rows() == interface_map_.cols() && S_.rows() == interface_map_.rows(),
+           "a die tangent of another size");
+  setTangent(K, shift);
+  solver_.factorize(shift_.size() ? shifted_ : K_, symmetry, "die stiffness, restored");
+  solver_.compliance(interface_map_.transpose(), &Y_);
+  u0_ = Eigen::VectorXd::Zero(K_.rows());
+  d0_ = Eigen::VectorXd::Zero(interface_map_.rows());
+}
+
 }  // namespace flexdie

@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "base/SparseSolver.hpp"
+#include "base/StateArchive.hpp"
 
 namespace flexdie {
 
@@ -52,6 +53,11 @@ class DieCondensation {
   // K has needed LDL^T (indefinite); set back when an increment is condensed again.
   bool indefinite() const { return indefinite_; }
   void setIndefinite(bool indefinite) { indefinite_ = indefinite; }
+  // The last tangent K, springs D, S, S' and the factorisation's kind (a checkpoint); restored,
+  // K' is factorised again by the same method, which is deterministic: the condensation then
+  // solves a reused tangent's right-hand sides bitwise as before.
+  void saveState(StateWriter& out) const;
+  void restoreState(StateReader& in);
 
  private:
   void factorize(const Eigen::SparseMatrix<double>& K, long increment, const std::string& context);

@@ -382,4 +382,65 @@ void DieModel::writeOutput(const OutputRequest& request) {
   if (write_vtk_) vtk.write(request.folder + "/die_" + request.tag + ".vtp");
 }
 
+// The body's committed state, the piston's target, the interface forces, the reused tangent with
+// its age and plan (tangent_reuse: a restored run reuses the same K' as an uninterrupted one).
+void DieModel::saveState(StateWriter& out) const {
+  const EfgSolidBody::State body = body_->state();
+  out.put(body.u);
+  out.put(body.stabilization_force);
+  out.putInt(static_cast<std::int64_t>(body.F.size()));
+  for (std::size_t q = 0; q < body.F.size(); ++q) {
+    out.put(body.F[q]);
+    out.put(body.sigma[q]);
+    out.put(body.equivalent_strain[q]);
+  }
+  out.put(piston_ >= 0 ? body_->penalty(piston_).target : 0.0);
+  out.put(lambda_);
+  out.put(contact_lambda_);
+  out.put(stroke_);
+  out.putInt(increment_);
+  out.put(internal_force_);
+  out.put(last_strain_increment_);
+  out.putInt(tangent_age_);
+  out.putInt(planned_increment_);
+  out.putInt(plan_.tangent_age);
+  out.putBool(plan_.indefinite);
+  out.putBool(plan_.reuse);
+  out.put(plan_.shift);
+  condensation_->saveState(out);
+}
+
+void DieModel::restoreState(StateReader& in) {
+  EfgSolidBody::State body;
+  body.u = in.getVector();
+  body.stabilization_force = in.getVector();
+  const std::int64_t points = in.getInt();
+  in.check(points == static_cast<std::int64_t>(body_->points().size()) &&
+               body.u.size() == body_->nodalParameters().size(),
+           "a die of another number of nodes or material points");
+  for (std::int64_t q = 0; q < points; ++q) {
+    body.F.push_back(in.getFixed<Eigen::Matrix3d>());
+    body.sigma.push_back(in.getFixed<Eigen::Matrix3d>());
+    body.equivalent_strain.push_back(in.get());
+  }
+  body_->restore(body);
+  const double piston_target = in.get();
+  if (piston_ >= 0) body_->penalty(piston_).target = piston_target;
+  lambda_ = in.getVector();
+  contact_lambda_ = in.getVector();
+  stroke_ = in.get();
+  increment_ = in.getInt();
+  internal_force_ = in.getVector();
+  last_strain_increment_ = in.get();
+  tangent_age_ = int(in.getInt());
+  planned_increment_ = in.getInt();
+  plan_.tangent_age = int(in.getInt());
+  plan_.indefinite = in.getBool();
+  plan_.reuse = in.getBool();
+  plan_.shift = in.getVector();
+  condensation_->restoreState(in);
+  condensed_ = recovered_ = false;
+  before_correction_.reset();
+}
+
 }  // namespace flexdie

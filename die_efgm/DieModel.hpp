@@ -53,6 +53,9 @@ class DieModel final : public CoupledParticipant {
   void revertCorrection() override;
   double residualNorm() override { return outOfBalanceNorm(); }
   Summary currentSummary() const override { return summary(); }
+  bool savesState() const override { return true; }
+  void saveState(StateWriter& out) const override;
+  void restoreState(StateReader& in) override;
   // <folder>/die_<tag>.csv: per node the reference and current position, the physical
   // displacement u^h(X_I), and the stress and equivalent strain of the nearest material point.
   void writeOutput(const OutputRequest& request) override;

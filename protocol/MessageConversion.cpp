@@ -93,6 +93,7 @@ void toWire(const CommitOrder& order, wire::Commit& out) {
   out.set_equilibrium_iteration(order.equilibrium_iteration);
   out.clear_next();
   if (order.next) toWire(*order.next, *out.mutable_next());
+  out.set_checkpoint_file(order.checkpoint_file);
 }
 
 CommitOrder fromWire(const wire::Commit& in, long increment) {
@@ -101,7 +102,8 @@ CommitOrder fromWire(const wire::Commit& in, long increment) {
           strings(in.output_tags()),
           toVector(in.contact_forces()),
           in.equilibrium_iteration(),
-          nextOf(in.has_next(), in.next(), increment)};
+          nextOf(in.has_next(), in.next(), increment),
+          in.checkpoint_file()};
 }
 
 void toWire(const CorrectionIncrement& correction, wire::CorrectionIncrement& out) {
@@ -110,11 +112,12 @@ void toWire(const CorrectionIncrement& correction, wire::CorrectionIncrement& ou
   out.set_last(correction.last);
   out.clear_next();
   if (correction.next) toWire(*correction.next, *out.mutable_next());
+  out.set_checkpoint_file(correction.checkpoint_file);
 }
 
 CorrectionIncrement fromWire(const wire::CorrectionIncrement& in, long increment) {
   return {toVector(in.dx()), toVector(in.contact_forces()), in.last(),
-          nextOf(in.has_next(), in.next(), increment)};
+          nextOf(in.has_next(), in.next(), increment), in.checkpoint_file()};
 }
 
 void toWire(const SettleOrder& order, wire::Settle& out) {
@@ -123,23 +126,31 @@ void toWire(const SettleOrder& order, wire::Settle& out) {
   assignStrings(order.output_tags, *out.mutable_output_tags());
   out.clear_next();
   if (order.next) toWire(*order.next, *out.mutable_next());
+  out.set_checkpoint_file(order.checkpoint_file);
 }
 
 SettleOrder fromWire(const wire::Settle& in, long increment) {
   return {in.revert(), toVector(in.contact_forces()), strings(in.output_tags()),
-          nextOf(in.has_next(), in.next(), increment)};
+          nextOf(in.has_next(), in.next(), increment), in.checkpoint_file()};
 }
 
 void toWire(const CommittedAnswer& answer, wire::Committed& out) {
   out.Clear();
   for (const auto& [name, value] : answer.summary) (*out.mutable_summary())[name] = value;
   if (answer.next) toWire(*answer.next, *out.mutable_next());
+  if (answer.checkpoint) {
+    out.set_checkpoint_bytes(static_cast<std::uint64_t>(answer.checkpoint->bytes));
+    out.set_checkpoint_digest(answer.checkpoint->digest);
+  }
 }
 
 CommittedAnswer fromWire(const wire::Committed& in) {
   CommittedAnswer answer;
   for (const auto& [name, value] : in.summary()) answer.summary[name] = value;
   if (in.has_next()) answer.next = fromWire(in.next());
+  if (!in.checkpoint_digest().empty())
+    answer.checkpoint =
+        StateFileInfo{static_cast<std::int64_t>(in.checkpoint_bytes()), in.checkpoint_digest()};
   return answer;
 }
 

@@ -25,6 +25,10 @@ std::string ParticipantAdmission::refusal(const wire::Hello& hello) const {
                : "role '" + hello.role() + "' is not a participant of scene '" + scene_name_ + "'";
   if (hello.run_id() != run_id_)
     return "run id '" + hello.run_id() + "' differs from the coupler's '" + run_id_ + "'";
+  if (restore_files_.count(hello.role()) && !hello.saves_state())
+    return "participant '" + hello.role() + "' (" + hello.software() +
+           ") does not support checkpoints: it cannot restart from " +
+           restore_files_.at(hello.role()) + " (run the scene anew without --restart)";
   return {};
 }
 
@@ -53,9 +57,11 @@ std::string ParticipantAdmission::admit(std::unique_ptr<Channel> channel) {
   wire::Envelope welcome;
   welcome.mutable_welcome()->set_run_id(run_id_);
   welcome.mutable_welcome()->set_output_folder(output_folder_);
+  if (const auto file = restore_files_.find(hello.role()); file != restore_files_.end())
+    welcome.mutable_welcome()->set_restore_file(file->second);
   channel->send(welcome, 0);
   admitted_[hello.role()] = std::make_unique<RemoteParticipant>(
-      std::move(channel), hello.role(), hello.software(), reply_timeout_s_);
+      std::move(channel), hello.role(), hello.software(), reply_timeout_s_, hello.saves_state());
   return {};
 }
 

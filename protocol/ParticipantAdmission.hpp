@@ -26,6 +26,9 @@ class ParticipantAdmission {
   // Receives one participant's Hello (waiting up to numerics.handshake_timeout_s) and answers.
   // Returns "" when the participant is admitted, else why its channel was dropped.
   std::string admit(std::unique_ptr<Channel> channel);
+  // A restart: each role's Welcome names its state file (role -> path); a participant whose
+  // Hello says it has no checkpoints is then refused, naming its role.
+  void setRestoreFiles(std::map<std::string, std::string> files) { restore_files_ = std::move(files); }
   // admit() for each channel (in one process: a dropped channel is an error), then checks that
   // every role arrived.
   void admitAll(std::vector<std::unique_ptr<Channel>> channels);
@@ -45,6 +48,7 @@ class ParticipantAdmission {
   double reply_timeout_s_;
   std::string run_id_;
   std::string output_folder_;
+  std::map<std::string, std::string> restore_files_;
   std::map<std::string, std::unique_ptr<ParticipantLink>> admitted_;
   bool handed_out_ = false;
 };

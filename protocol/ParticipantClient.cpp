@@ -50,6 +50,7 @@ std::string ParticipantClient::connect(const CoupledParticipant& participant) {
   h.set_software(std::string("flexdie ") + kSoftwareVersion);
   h.set_interface_dofs(static_cast<unsigned>(geometry.G.cols()));
   toWire(geometry, *h.mutable_geometry());
+  h.set_saves_state(participant.savesState());
   channel_.send(hello, 0);
   const wire::Envelope welcome = expect(wire::Envelope::kWelcome, "Welcome");
   if (welcome.welcome().run_id() != run_id_)
@@ -58,6 +59,7 @@ std::string ParticipantClient::connect(const CoupledParticipant& participant) {
   channel_.setPeerShape({static_cast<unsigned>(geometry.G.cols()),
                          static_cast<unsigned>(geometry.points.cols()), true});
   output_folder_ = welcome.welcome().output_folder();
+  restore_file_ = welcome.welcome().restore_file();
   return output_folder_;
 }
 
@@ -65,6 +67,7 @@ long ParticipantClient::exchange(CoupledParticipant& participant) {
   responder_ = std::make_unique<ParticipantResponder>(
       channel_.self(), participant, output_folder_, [this] { return channel_.secondsWaiting(); });
   try {
+    if (!restore_file_.empty()) responder_->restore(restore_file_);
     wire::Envelope e = expect(wire::Envelope::kBeginIncrement, "BeginIncrement");
     for (;;) {
       if (e.has_finish()) return increment();

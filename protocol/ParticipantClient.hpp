@@ -57,6 +57,7 @@ class ParticipantClient {
   std::string run_id_;
   double timeout_s_;
   std::string output_folder_;
+  std::string restore_file_;  // Welcome.restore_file: a restart from that state
   std::unique_ptr<ParticipantResponder> responder_;  // during exchange()
 };
 

@@ -6,11 +6,13 @@
 namespace flexdie {
 
 RemoteParticipant::RemoteParticipant(std::unique_ptr<Channel> channel, std::string role,
-                                     std::string software, double reply_timeout_s)
+                                     std::string software, double reply_timeout_s,
+                                     bool saves_state)
     : channel_(std::move(channel)),
       role_(std::move(role)),
       software_(std::move(software)),
-      reply_timeout_s_(reply_timeout_s) {}
+      reply_timeout_s_(reply_timeout_s),
+      saves_state_(saves_state) {}
 
 void RemoteParticipant::send(wire::Envelope envelope, long increment) {
   increment_ = increment;

@@ -18,10 +18,11 @@ class RemoteParticipant final : public ParticipantLink {
  public:
   // `reply_timeout_s`: the longest wait for an answer (<= 0: as long as the peer lives).
   RemoteParticipant(std::unique_ptr<Channel> channel, std::string role, std::string software,
-                    double reply_timeout_s);
+                    double reply_timeout_s, bool saves_state = false);
 
   const std::string& role() const override { return role_; }
   const std::string& software() const override { return software_; }
+  bool savesState() const override { return saves_state_; }
 
   void postBegin(const IncrementLoad& load) override;
   CondensedSystem collectCondensed() override;
@@ -46,6 +47,7 @@ class RemoteParticipant final : public ParticipantLink {
   std::string role_;
   std::string software_;
   double reply_timeout_s_;
+  bool saves_state_;  // Hello.saves_state
   long increment_ = 0;           // of the last message sent
   bool committed_asked_ = false;  // the last CorrectionIncrement carried `next`
   bool next_missing_ = false;     // the last Committed lacked the `next` asked for

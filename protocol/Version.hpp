@@ -6,6 +6,6 @@ namespace flexdie {
 
 // Wire protocol version (docs/protocol.md). Every Envelope carries it; a peer with another
 // version is rejected in the handshake, before any data.
-inline constexpr unsigned kProtocolVersion = 5;
+inline constexpr unsigned kProtocolVersion = 6;
 
 }  // namespace flexdie

@@ -246,6 +246,45 @@ void SheetBody::advance(const Eigen::VectorXd& dq, long increment) {
   checkAdmissible(increment);
 }
 
+void SheetBody::saveState(StateWriter& out) const {
+  out.putInt(nodeCount());
+  for (const SheetNode& n : nodes_) {
+    out.put(n.x);
+    out.put(n.alpha);
+    out.put(n.thickness);
+  }
+  out.putInt(elementCount());
+  for (const SheetElement& e : elements_) {
+    out.put(e.thickness);
+    out.putInt(static_cast<std::int64_t>(e.points.size()));
+    for (const MaterialPointState& q : e.points) {
+      out.put(q.stress);
+      out.put(q.epsp);
+      out.putBool(q.plastic);
+    }
+  }
+}
+
+void SheetBody::restoreState(StateReader& in) {
+  in.check(in.getInt() == nodeCount(), "a sheet of another number of nodes");
+  for (SheetNode& n : nodes_) {
+    n.x = in.getFixed<Eigen::Vector2d>();
+    n.alpha = in.get();
+    n.thickness = in.get();
+  }
+  in.check(in.getInt() == elementCount(), "a sheet of another number of elements");
+  for (SheetElement& e : elements_) {
+    e.thickness = in.get();
+    in.check(in.getInt() == static_cast<std::int64_t>(e.points.size()),
+             "a sheet of another number of thickness points");
+    for (MaterialPointState& q : e.points) {
+      q.stress = in.getFixed<Eigen::Vector3d>();
+      q.epsp = in.get();
+      q.plastic = in.getBool();
+    }
+  }
+}
+
 void SheetBody::updateNodalThickness() {
   const int ne = elementCount();
   for (int i = 0; i <= ne; ++i) {

@@ -12,6 +12,7 @@
 
 #include "base/CoupledParticipant.hpp"
 #include "base/SheetParameters.hpp"
+#include "base/StateArchive.hpp"
 #include "base/GaussLegendreRule.hpp"
 #include "sheet_fem/J2PlaneStressPlasticity.hpp"
 #include "sheet_fem/MindlinShellElement.hpp"
@@ -71,6 +72,11 @@ class SheetBody {
   // Advance the committed state by dq (all 3N DOFs); throws NumericalBreakdown naming the
   // element and increment when the result is inadmissible.
   void advance(const Eigen::VectorXd& dq, long increment);
+
+  // The committed state (nodes' positions, directors and thicknesses; elements' thicknesses and
+  // material points), exactly (CoupledParticipant::saveState).
+  void saveState(StateWriter& out) const;
+  void restoreState(StateReader& in);
 
   // Outputs.
   double maxYieldViolation() const;  // max |f| / sigma_y over plastic points

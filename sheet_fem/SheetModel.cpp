@@ -445,4 +445,32 @@ void SheetModel::writeOutput(const OutputRequest& request) {
   if (write_vtk_) vtk.write(request.folder + "/sheet_" + request.tag + ".vtp");
 }
 
+// The committed state and what the next increment's trial uses of the last one: the
+// accumulated interface and contact forces and the residual of the last evaluation.
+void SheetModel::saveState(StateWriter& out) const {
+  body_.saveState(out);
+  out.put(pressure_);
+  out.putInt(increment_);
+  out.put(interface_force_);
+  out.put(contact_force_);
+  out.put(last_residual_norm_);
+  out.put(residual_f_int_);
+  out.put(residual_f_hat_);
+}
+
+void SheetModel::restoreState(StateReader& in) {
+  body_.restoreState(in);
+  pressure_ = in.get();
+  increment_ = in.getInt();
+  interface_force_ = in.getVector();
+  contact_force_ = in.getVector();
+  last_residual_norm_ = in.get();
+  residual_f_int_ = in.getVector();
+  residual_f_hat_ = in.getVector();
+  in.check(interface_force_.size() == body_.dofCount(), "a sheet of another number of DOFs");
+  condensed_ = recovered_ = false;
+  increment_start_.reset();
+  before_correction_.reset();
+}
+
 }  // namespace flexdie

@@ -61,6 +61,9 @@ class SheetModel : public CoupledParticipant {
     return last_residual_norm_;
   }
   Summary currentSummary() const override { return summary(); }
+  bool savesState() const override { return true; }
+  void saveState(StateWriter& out) const override;
+  void restoreState(StateReader& in) override;
 
   // ---- state and diagnostics ----
   const SheetBody& body() const { return body_; }

@@ -6,4 +6,4 @@ participant in Python"). It needs the generated bindings `coupling_pb2`, `scene_
 next to this package in `<build>/python` (set PYTHONPATH=<build>/python).
 """
 
-PROTOCOL_VERSION = 5  # the wire protocol spoken; equal to kProtocolVersion of protocol/Version.hpp
+PROTOCOL_VERSION = 6  # the wire protocol spoken; equal to kProtocolVersion of protocol/Version.hpp
