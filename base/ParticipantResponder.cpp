@@ -140,8 +140,8 @@ CommittedAnswer ParticipantResponder::settle(const SettleOrder& order) {
 // condensation of the next increment is in that increment's times.
 Summary ParticipantResponder::settled() {
   for (auto& [name, value] : participant_.currentSummary()) summary_[name] = value;
-  times_.equilibrium = secondsSince(iteration_start_) -
-                       (seconds_waiting_() - waited_at_start_) - next_times_.condense;
+  times_.equilibrium = secondsSince(iteration_start_) - (seconds_waiting_() - waited_at_start_) -
+                       next_times_.condense;
   return summary_;
 }
 

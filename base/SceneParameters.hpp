@@ -88,6 +88,7 @@ struct OutputParameters {
   bool vtk = false;
   bool plots = false;
   bool coupling_study = false;  // condition estimate of the interface matrix in history.csv
+  int checkpoint_every_increments = 0;  // 0: checkpoints at the end and on SIGINT/SIGTERM only
 };
 
 // A participant process: its role and the program the launcher starts for it.

@@ -3,6 +3,7 @@
 # are not on its include path, so the loop cannot see the wire format.
 add_library(flexdie_coupling
   BreakdownDiagnosis.cpp
+  CheckpointStore.cpp
   Coupler.cpp
   HistoryWriter.cpp
   InterfaceForceCorrection.cpp

@@ -6,6 +6,7 @@
 
 #include "base/Error.hpp"
 #include "base/ResidualForceCorrection.hpp"
+#include "base/StateFile.hpp"
 #include "coupler/BreakdownDiagnosis.hpp"
 #include "coupler/HistoryWriter.hpp"
 #include "coupler/InterfaceForceCorrection.hpp"
@@ -36,13 +37,21 @@ Coupler::Coupler(SceneParameters scene, CouplerOptions options)
     : scene_(std::move(scene)),
       options_(std::move(options)),
       statistics_(scene_.participants.size()),
-      progress_(options_.progress, scene_.name) {
-  if (!scene_.contacts.empty())
-    contact_ = std::make_unique<NodeToSegmentContact>(scene_);
+      progress_(options_.progress, scene_.name),
+      control_(targetsOf(scene_)),
+      checkpoints_(options_.output_folder, options_.scene_digest) {
+  if (!scene_.contacts.empty()) contact_ = std::make_unique<NodeToSegmentContact>(scene_);
   std::filesystem::create_directories(options_.output_folder);
   std::vector<std::string> roles;
   for (const auto& p : scene_.participants) roles.push_back(p.role);
-  history_ = std::make_unique<HistoryWriter>(options_.output_folder + "/history.csv", roles);
+  if (options_.restart) {
+    const std::string file = options_.restart->fileOf("coupler");
+    StateReader state(readStateFile(file), "coupler", file);
+    restoreState(state);
+    state.finish();
+  }
+  history_ = std::make_unique<HistoryWriter>(options_.output_folder + "/history.csv", roles,
+                                             options_.restart ? increment_ : -1);
   paraview_ = std::make_unique<ParaViewCollection>(options_.output_folder, scene_.name);
 }
 
@@ -65,17 +74,18 @@ void Coupler::setParticipants(std::vector<std::unique_ptr<ParticipantLink>> part
 }
 
 long Coupler::run() {
-  RMinimumControl control(targetsOf(scene_));
   bool ends = false;
   while (!ends) {
     if (increment_ >= scene_.end.max_increments)
       throw NumericalBreakdown("the run did not reach its end condition within max_increments = " +
                                std::to_string(scene_.end.max_increments) + " increments");
     if (stop_signal_)
-      throw UserError("interrupted by signal " + std::to_string(stop_signal_) + " after increment " +
-                      std::to_string(increment_) + " (history.csv and run.json keep the run so far)");
+      throw UserError("interrupted by signal " + std::to_string(stop_signal_) +
+                      " after increment " + std::to_string(increment_) +
+                      " (history.csv and run.json keep the run so far; its checkpoint goes on with "
+                      "--restart)");
     ++increment_;
-    step(control, ends);
+    step(ends);
   }
   for (auto& peer : peers_) peer->finish(increment_, "end condition reached");
   return increment_;
@@ -86,15 +96,21 @@ IncrementLoad Coupler::trialLoad(long increment) const {
   load.increment = increment;
   const double trial = scene_.loading.trial_increment;
   switch (scene_.loading.control) {
-    case LoadControl::Stroke: load.stroke_increment = trial; break;
-    case LoadControl::Pressure: load.pressure_increment = trial; break;
-    case LoadControl::PoleRise: load.control_increment = trial; break;
+    case LoadControl::Stroke:
+      load.stroke_increment = trial;
+      break;
+    case LoadControl::Pressure:
+      load.pressure_increment = trial;
+      break;
+    case LoadControl::PoleRise:
+      load.control_increment = trial;
+      break;
   }
   load.residual_step_fraction = residualStepFraction(last_r_min_);
   return load;
 }
 
-void Coupler::step(RMinimumControl& control, bool& ends) {
+void Coupler::step(bool& ends) {
   const auto increment_start = std::chrono::steady_clock::now();
   std::vector<CondensedSystem> blocks = condensedSystems();
   const auto solve_start = std::chrono::steady_clock::now();
@@ -116,7 +132,7 @@ void Coupler::step(RMinimumControl& control, bool& ends) {
   std::map<std::string, double> increments;
   recoverTrial(solution, limits, increments);
   if (observer_) observer_->answered(observed);
-  const StepDecision decision = decide(control, std::move(limits), increments, ends);
+  const StepDecision decision = decide(std::move(limits), increments, ends);
   // Not on an increment that lands on a reported value or the end (both have output tags): a
   // correction would move h (under stroke control) off the value r_out landed on. Nor while
   // backing off after undone iterations (where they are undone, they mostly are again: the
@@ -127,6 +143,10 @@ void Coupler::step(RMinimumControl& control, bool& ends) {
   // participants answer with its Condensed.
   const bool goes_on = !ends && increment_ < scene_.end.max_increments && !stop_signal_;
   last_r_min_ = decision.r_min;
+  const int every = scene_.output.checkpoint_every_increments;
+  checkpoint_due_ = std::all_of(peers_.begin(), peers_.end(),
+                                [](const auto& peer) { return peer->savesState(); }) &&
+                    (!goes_on || (every > 0 && increment_ % every == 0));
   std::optional<IncrementLoad> next;
   if (goes_on) next = trialLoad(increment_ + 1);
   if (contact_) contact_->commit(decision.r_min);
@@ -145,6 +165,7 @@ void Coupler::step(RMinimumControl& control, bool& ends) {
                   solution);
   progress_.show(increment_, merged_, decision, statistics_.elapsed(), ends);
   checkPenetration();
+  if (checkpoint_due_) writeCheckpoint(committed);
   if (goes_on) takeNextCondensed(committed);
 }
 
@@ -171,7 +192,8 @@ InterfaceSolution Coupler::solveTrial(const InterfaceSystem& system,
       c.f += cc.f;
       c.symmetric = c.symmetric && cc.symmetric;
     }
-    solution = system.solve(c, "increment " + std::to_string(increment_), scene_.output.coupling_study);
+    solution =
+        system.solve(c, "increment " + std::to_string(increment_), scene_.output.coupling_study);
     used = std::move(c);
     if (!contact_ || contact_->evaluate(solution.point_displacements) == 0) return solution;
     if (pass >= 100)
@@ -192,11 +214,11 @@ void Coupler::recoverTrial(const InterfaceSolution& solution, std::vector<LimitC
   }
 }
 
-StepDecision Coupler::decide(RMinimumControl& control, std::vector<LimitCandidate> limits,
+StepDecision Coupler::decide(std::vector<LimitCandidate> limits,
                              const std::map<std::string, double>& increments, bool& ends) {
   if (contact_)
     for (const auto& l : contact_->limits()) limits.push_back(l);
-  StepDecision decision = control.decide(limits, merged_, increments);
+  StepDecision decision = control_.decide(limits, merged_, increments);
   if (decision.r_min < scene_.numerics.min_step_fraction) {
     throw NumericalBreakdown(
         "increment " + std::to_string(increment_) + ": r_min = " + std::to_string(decision.r_min) +
@@ -221,6 +243,7 @@ void Coupler::postCommit(const std::vector<Eigen::VectorXd>& contact_forces,
   }
   for (std::size_t i = 0; i < peers_.size(); ++i) {
     order.contact_forces = contact_forces[i];
+    if (!iterate) order.checkpoint_file = checkpointFile(i);
     peers_[i]->postCommit(increment_, order);
   }
 }
@@ -266,7 +289,8 @@ void Coupler::recordIncrement(const StepDecision& decision, const EquilibriumIte
   merged_["seconds.coupler_waiting"] = traffic.seconds_waiting;
   if (contact_)
     for (const auto& [name, value] : contact_->summary()) merged_[name] = value;
-  for (const auto& [role, value] : interface_mismatch_) merged_["interface_mismatch." + role] = value;
+  for (const auto& [role, value] : interface_mismatch_)
+    merged_["interface_mismatch." + role] = value;
   for (const auto& tag : decision.output_tags) paraview_->add(paraviewTime(), peerRoles(), tag);
   statistics_.countControlling(decision.controlling_kind);
   history_->write(increment_, merged_, decision.r_min, decision.controlling);
@@ -302,7 +326,8 @@ Coupler::InterfaceMismatch Coupler::addInterfaceMismatch(std::vector<CondensedSy
   if (!interface_forces_) return mismatch;
   for (std::size_t i = 0; i < blocks.size(); ++i) {
     mismatch.own_g.push_back(blocks[i].g);
-    const InterfaceForceCorrection::Mismatch m = interface_forces_->mismatch(i, blocks[i].geometry.G);
+    const InterfaceForceCorrection::Mismatch m =
+        interface_forces_->mismatch(i, blocks[i].geometry.G);
     mismatch.added.push_back(m.delta / residual_step_fraction);
     blocks[i].g += mismatch.added.back();
     if (record) interface_mismatch_[peers_[i]->role()] = m.relative;
@@ -382,8 +407,11 @@ void Coupler::postCorrections(const std::vector<Eigen::VectorXd>& contact_forces
                               const InterfaceSolution& solution, bool last,
                               const std::optional<IncrementLoad>& next) {
   for (std::size_t i = 0; i < peers_.size(); ++i) {
-    CorrectionIncrement order{solution.dx[i], contact_forces[i], last, std::nullopt};
-    if (last) order.next = next;
+    CorrectionIncrement order{solution.dx[i], contact_forces[i], last, std::nullopt, ""};
+    if (last && next) {
+      order.next = next;
+      order.checkpoint_file = checkpointFile(i);
+    }
     peers_[i]->postCorrection(increment_, order);
   }
 }
@@ -391,10 +419,11 @@ void Coupler::postCorrections(const std::vector<Eigen::VectorXd>& contact_forces
 void Coupler::postSettle(const InterfaceSystem& system, bool revert,
                          const std::vector<std::string>& output_tags,
                          const std::optional<IncrementLoad>& next) {
-  SettleOrder order{revert, {}, output_tags, next};
+  SettleOrder order{revert, {}, output_tags, next, ""};
   const std::vector<Eigen::VectorXd> contact_forces = contactForcesOf(system);
   for (std::size_t i = 0; i < peers_.size(); ++i) {
     order.contact_forces = contact_forces[i];
+    order.checkpoint_file = checkpointFile(i);
     peers_[i]->postSettle(increment_, order);
   }
 }
@@ -437,8 +466,8 @@ Coupler::EquilibriumIteration Coupler::iterateEquilibrium(const InterfaceSystem&
     std::vector<Eigen::VectorXd> contact_forces;
     const InterfaceSolution solution =
         solveCorrection(correction, mismatch.own_g, contribution, contact_forces);
-    const InterfaceSolve observed{true, increment_, correction, contribution, solution,
-                                  mismatch.added};
+    const InterfaceSolve observed{true,         increment_, correction,
+                                  contribution, solution,   mismatch.added};
     if (observer_) observer_->solved(observed);
     postCorrections(contact_forces, solution, last, next);
     residual = collectCorrections(blocks, out.diverged, last && next ? &committed : nullptr);
@@ -516,6 +545,74 @@ RunRecord Coupler::record(bool completed, const std::string& end_reason) const {
   r.warnings = out_of_balance_.warnings();
   statistics_.fill(r, peers_);
   return r;
+}
+
+std::string Coupler::checkpointFile(std::size_t i) const {
+  return checkpoint_due_ ? checkpoints_.fileOf(increment_, peers_[i]->role()) : std::string();
+}
+
+// After the increment's row: every participant has written its file (its Committed says so),
+// then the coupler's, then the manifest, which makes the checkpoint usable.
+void Coupler::writeCheckpoint(const std::vector<CommittedAnswer>& committed) {
+  std::map<std::string, StateFileInfo> files;
+  for (std::size_t i = 0; i < peers_.size(); ++i) {
+    if (!committed[i].checkpoint)
+      throw UserError("participant '" + peers_[i]->role() + "' did not write its checkpoint of " +
+                      "increment " + std::to_string(increment_));
+    files[peers_[i]->role()] = *committed[i].checkpoint;
+  }
+  StateWriter state("coupler");
+  saveState(state);
+  files["coupler"] = writeStateFile(checkpoints_.fileOf(increment_, "coupler"), state.bytes());
+  checkpoints_.complete(increment_, files);
+}
+
+// What the next increments use of the past: the load and control state, the contact's and the
+// interface forces' states, the equilibrium back-off, the last summary (r_out's current values).
+void Coupler::saveState(StateWriter& out) const {
+  out.putInt(increment_);
+  out.put(last_r_min_);
+  out.putInt(failed_iterations_);
+  out.putInt(iterate_from_);
+  out.put(merged_);
+  out.put(interface_mismatch_);
+  out.putInt(static_cast<std::int64_t>(control_.targets().size()));
+  for (const Target& t : control_.targets()) out.putBool(t.reached);
+  out.putBool(contact_ != nullptr);
+  if (contact_) contact_->saveState(out);
+  out.putBool(interface_forces_ != nullptr);
+  if (!interface_forces_) return;
+  const InterfaceForceCorrection::State& forces = interface_forces_->state();
+  out.putInt(static_cast<std::int64_t>(forces.given.size()));
+  for (std::size_t i = 0; i < forces.given.size(); ++i) {
+    out.put(forces.given[i]);
+    out.put(forces.contact_forces[i]);
+  }
+}
+
+void Coupler::restoreState(StateReader& in) {
+  increment_ = in.getInt();
+  last_r_min_ = in.get();
+  failed_iterations_ = int(in.getInt());
+  iterate_from_ = in.getInt();
+  merged_ = in.getMap();
+  interface_mismatch_ = in.getMap();
+  in.check(in.getInt() == static_cast<std::int64_t>(control_.targets().size()),
+           "another scene's reported values");
+  std::vector<bool> reached;
+  for (std::size_t t = 0; t < control_.targets().size(); ++t) reached.push_back(in.getBool());
+  control_.setReached(reached);
+  in.check(in.getBool() == (contact_ != nullptr), "another scene's contact");
+  if (contact_) contact_->restoreState(in);
+  if (!in.getBool()) return;
+  interface_forces_ = std::make_unique<InterfaceForceCorrection>(peers_.size());
+  InterfaceForceCorrection::State forces;
+  const std::int64_t n = in.getInt();
+  for (std::int64_t i = 0; i < n; ++i) {
+    forces.given.push_back(in.getVector());
+    forces.contact_forces.push_back(in.getVector());
+  }
+  interface_forces_->restore(std::move(forces));
 }
 
 }  // namespace flexdie

@@ -20,6 +20,8 @@
 #include "base/ParticipantLink.hpp"
 #include "base/RunRecord.hpp"
 #include "base/SceneParameters.hpp"
+#include "base/StateArchive.hpp"
+#include "coupler/CheckpointStore.hpp"
 #include "coupler/OutOfBalanceMonitor.hpp"
 #include "coupler/ProgressLine.hpp"
 #include "coupler/RMinimumControl.hpp"
@@ -42,6 +44,10 @@ struct CouplerOptions {
   std::string endpoint;       // for the record
   bool progress = false;      // live progress line on stderr
   std::map<std::string, std::string> command_line;
+  std::string scene_digest;  // contentDigest of the scene file (checkpoint manifests)
+  // A restart (docs/protocol.md, "Checkpoint and restart"): the checkpoint to go on from; the
+  // participants restore their files of it before the first increment.
+  std::optional<CheckpointManifest> restart;
 };
 
 class Coupler {
@@ -82,7 +88,7 @@ class Coupler {
     double seconds = 0;
   };
 
-  void step(RMinimumControl& control, bool& ends);
+  void step(bool& ends);
   // This increment's Condensed of every participant: those that came with the last Committed,
   // or asked for now (BeginIncrement).
   std::vector<CondensedSystem> condensedSystems();
@@ -95,7 +101,7 @@ class Coupler {
                     std::map<std::string, double>& increments);
   // r_min from every limit (the participants', the contact's, r_out); NumericalBreakdown below
   // numerics.min_step_fraction. `ends`: the run ends with this increment (tag "final").
-  StepDecision decide(RMinimumControl& control, std::vector<LimitCandidate> limits,
+  StepDecision decide(std::vector<LimitCandidate> limits,
                       const std::map<std::string, double>& increments, bool& ends);
   // `contact_forces`: each participant's contact totals at the committed state (contactForcesOf).
   void postCommit(const std::vector<Eigen::VectorXd>& contact_forces, const StepDecision& decision,
@@ -152,7 +158,13 @@ class Coupler {
   // contact).
   std::vector<Eigen::VectorXd> contactForcesOf(const InterfaceSystem& system) const;
   double paraviewTime() const;
-  void checkPenetration() const;       // NumericalBreakdown beyond max_penetration_fraction t0
+  void checkPenetration() const;  // NumericalBreakdown beyond max_penetration_fraction t0
+  // Checkpoint and restart: the file participant i writes at this increment's end ("" when no
+  // checkpoint is due), the coupler's own state, and the manifest once every file is written.
+  std::string checkpointFile(std::size_t i) const;
+  void writeCheckpoint(const std::vector<CommittedAnswer>& committed);
+  void saveState(StateWriter& out) const;
+  void restoreState(StateReader& in);
 
   SceneParameters scene_;
   CouplerOptions options_;
@@ -163,13 +175,16 @@ class Coupler {
   std::unique_ptr<NodeToSegmentContact> contact_;
   std::unique_ptr<InterfaceForceCorrection> interface_forces_;  // with contact only
   std::map<std::string, double> interface_mismatch_;  // per role, at the increment's start
-  double last_r_min_ = 1;  // of the last committed increment
+  double last_r_min_ = 1;                             // of the last committed increment
   std::unique_ptr<ParaViewCollection> paraview_;
   std::map<std::string, double> merged_;
   OutOfBalanceMonitor out_of_balance_;
   RunStatistics statistics_;
   ProgressLine progress_;
   long increment_ = 0;
+  RMinimumControl control_;
+  CheckpointStore checkpoints_;
+  bool checkpoint_due_ = false;  // this increment ends with a checkpoint
   // Equilibrium iteration back-off (Coupler::step).
   static constexpr long kMaxEquilibriumBackoff = 64;
   int failed_iterations_ = 0;  // undone iterations in a row

@@ -14,7 +14,10 @@ namespace flexdie {
 
 class HistoryWriter {
  public:
-  HistoryWriter(const std::string& path, const std::vector<std::string>& roles);
+  // `resume_rows` >= 0 (a restart): the file keeps its header and first resume_rows rows (those
+  // of the checkpoint's increments) and the run appends to it; < 0: a new file.
+  HistoryWriter(const std::string& path, const std::vector<std::string>& roles,
+                long resume_rows = -1);
   void write(long increment, const std::map<std::string, double>& summary, double r_min,
              const std::string& limit);
 

@@ -154,7 +154,17 @@ void NodeToSegmentContact::smoothNormal(const InterfaceSystem& system, const Eig
 }
 
 void NodeToSegmentContact::prepare(const InterfaceSystem& system) {
-  if (!set_up_) setUp(system);
+  if (!set_up_) {
+    setUp(system);
+    if (restored_) {
+      if (restored_->size() != points_.size())
+        throw UserError("the checkpoint's contact has " + std::to_string(restored_->size()) +
+                        " slave points, this scene's " + std::to_string(points_.size()));
+      points_ = std::move(*restored_);
+      restored_.reset();
+      countStates();
+    }
+  }
   const Eigen::Matrix2Xd x = system.points();
   statistics_ = {};
   statistics_.pair_penetration.assign(pairs_.size(), 0.0);
@@ -412,6 +422,52 @@ std::map<std::string, double> NodeToSegmentContact::summary() const {
   s["contact.resolves"] = statistics_.resolves;
   s["contact.chatter"] = statistics_.chatter;
   return s;
+}
+
+void NodeToSegmentContact::saveState(StateWriter& out) const {
+  out.put(last_r_min_);
+  out.putInt(static_cast<std::int64_t>(points_.size()));
+  for (const ContactPoint& c : points_) {
+    out.putInt(static_cast<std::int64_t>(c.state));
+    out.put(std::vector<double>{c.lambda_n, c.lambda_t, c.beta_n, c.beta_t, c.dgap_n, c.dgap_t,
+                                c.dlambda_n, c.dlambda_t, c.xi, c.gap});
+    out.putInt(c.slip_sign);
+    out.putInt(static_cast<std::int64_t>(c.pair));
+    out.putInt(c.slave_local);
+    out.putInt(c.slave);
+    out.putBool(c.touching);
+    out.putInt(c.flips);
+    out.putBool(c.candidate);
+    out.putInt(c.master_a);
+    out.putInt(c.master_b);
+    out.put(c.normal);
+    out.put(c.tangent);
+  }
+}
+
+void NodeToSegmentContact::restoreState(StateReader& in) {
+  last_r_min_ = in.get();
+  std::vector<ContactPoint> points(static_cast<std::size_t>(in.getInt()));
+  for (ContactPoint& c : points) {
+    c.state = static_cast<ContactState>(in.getInt());
+    const std::vector<double> v = in.getDoubles();
+    in.check(v.size() == 10, "a contact point of another format");
+    c.lambda_n = v[0], c.lambda_t = v[1], c.beta_n = v[2], c.beta_t = v[3];
+    c.dgap_n = v[4], c.dgap_t = v[5], c.dlambda_n = v[6], c.dlambda_t = v[7];
+    c.xi = v[8], c.gap = v[9];
+    c.slip_sign = int(in.getInt());
+    c.pair = static_cast<std::size_t>(in.getInt());
+    c.slave_local = int(in.getInt());
+    c.slave = in.getInt();
+    c.touching = in.getBool();
+    c.flips = int(in.getInt());
+    c.candidate = in.getBool();
+    c.master_a = in.getInt();
+    c.master_b = in.getInt();
+    c.normal = in.getFixed<Eigen::Vector2d>();
+    c.tangent = in.getFixed<Eigen::Vector2d>();
+  }
+  restored_ = std::move(points);
 }
 
 }  // namespace flexdie

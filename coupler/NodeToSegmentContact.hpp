@@ -32,6 +32,7 @@
 
 #include <map>
 #include <string>
+#include <optional>
 #include <vector>
 
 #include "base/ResidualForceCorrection.hpp"
@@ -40,6 +41,7 @@
 #include "coupler/PenaltyCoulombLaw.hpp"
 #include "coupler/RMinimumControl.hpp"
 #include "coupler/RigidToolSurface.hpp"
+#include "base/StateArchive.hpp"
 
 namespace flexdie {
 
@@ -92,6 +94,10 @@ class NodeToSegmentContact {
   void commitCorrection(const Eigen::VectorXd& d);
   // The points' states, to return to when the coupler undoes a correction.
   const std::vector<ContactPoint>& state() const { return points_; }
+  // Checkpoint and restart: the points' force states and places in the state machine, and the
+  // last r_min; restored before the first prepare(), which takes them after setting up.
+  void saveState(StateWriter& out) const;
+  void restoreState(StateReader& in);
   void restore(const std::vector<ContactPoint>& points) {
     points_ = points;
     countStates();
@@ -143,6 +149,7 @@ class NodeToSegmentContact {
   std::vector<ContactPoint> points_;
   double normal_factor_, tangential_factor_;
   bool set_up_ = false;
+  std::optional<std::vector<ContactPoint>> restored_;  // restoreState(), until prepare()
   double last_r_min_ = 1;    // of the last committed increment
   bool correcting_ = false;  // between prepareCorrection and commitCorrection
   // The gap term is a correction like the participants' out-of-balance forces

@@ -43,6 +43,11 @@ class RMinimumControl {
                       const std::map<std::string, double>& current,
                       const std::map<std::string, double>& increments);
   const std::vector<Target>& targets() const { return targets_; }
+  // A restart: which targets the checkpoint's run had reached, in targets() order.
+  void setReached(const std::vector<bool>& reached) {
+    for (std::size_t t = 0; t < targets_.size() && t < reached.size(); ++t)
+      targets_[t].reached = reached[t];
+  }
 
  private:
   std::vector<Target> targets_;

@@ -1,6 +1,6 @@
 // flexdie-coupler: parses options and wires the objects; the work is in Coupler.
 //   flexdie-coupler --scene FILE [--launch] [--endpoint ENDPOINT] [--output DIR] [--run-id ID]
-//                   [--progress] [--handshake-timeout SECONDS]
+//                   [--progress] [--handshake-timeout SECONDS] [--restart DIR]
 #include <unistd.h>
 
 #include <chrono>
@@ -18,6 +18,8 @@
 #include "coupler/Coupler.hpp"
 #include "coupler/ProcessLauncher.hpp"
 #include "protocol/ParticipantAdmission.hpp"
+#include "base/StateFile.hpp"
+#include "coupler/CheckpointStore.hpp"
 #include "protocol/ParticipantProcess.hpp"
 #include "protocol/PrintableText.hpp"
 #include "protocol/RunRecordWriter.hpp"
@@ -39,7 +41,8 @@ namespace {
 
 const char* const kSynopsis =
     "usage: flexdie-coupler --scene FILE [--launch] [--endpoint ENDPOINT] [--output DIR]\n"
-    "                       [--run-id ID] [--progress] [--handshake-timeout SECONDS]";
+    "                       [--run-id ID] [--progress] [--handshake-timeout SECONDS]\n"
+    "                       [--restart DIR]";
 const char* const kOptions =
     "  --scene FILE                 the scene (text format of flexdie.scene.Scene,\n"
     "                               proto/scene.proto)\n"
@@ -54,6 +57,8 @@ const char* const kOptions =
     "  --progress                   a live progress line on stderr\n"
     "  --handshake-timeout SECONDS  longest wait for all participants to connect (default: the\n"
     "                               scene's numerics.handshake_timeout_s, 30)\n"
+    "  --restart DIR                go on from the last good checkpoint of the run whose output\n"
+    "                               folder is DIR (DIR/checkpoint/<k>); the output goes to DIR\n"
     "  -h, --help                   print this text and exit\n"
     "In a participant's command, {bin} is this program's folder, {source} the source tree it\n"
     "was built from and {python} /usr/bin/python3; no command: {bin}/flexdie-ROLE.";
@@ -69,7 +74,7 @@ std::optional<std::map<std::string, std::string>> parseOptions(int argc, char** 
     if (key == "--launch" || key == "--progress") {
       options[key.substr(2)] = "true";
     } else if (key == "--scene" || key == "--endpoint" || key == "--output" || key == "--run-id" ||
-               key == "--handshake-timeout") {
+               key == "--handshake-timeout" || key == "--restart") {
       if (i + 1 >= argc) throw UserError(key + " needs a value" + kHint);
       options[key.substr(2)] = argv[++i];
     } else {
@@ -161,8 +166,12 @@ int main(int argc, char** argv) {
     }
     const auto& options = *parsed;
     const SceneParameters scene = loadScene(options.at("scene"));
-    const std::string folder =
-        fs::absolute(options.count("output") ? options.at("output") : scene.output.folder);
+    const std::string folder = fs::absolute(
+        options.count("restart") ? options.at("restart")
+                                 : (options.count("output") ? options.at("output") : scene.output.folder));
+    if (options.count("restart") && options.count("output") &&
+        fs::absolute(options.at("output")) != fs::absolute(options.at("restart")))
+      throw UserError("--restart DIR writes into DIR: leave out --output" + kHint);
     fs::create_directories(folder);
     run_folder = folder;
     if (scene.output.plots) report_folder = folder;
@@ -176,8 +185,27 @@ int main(int argc, char** argv) {
                                                                    : defaultEndpoint(folder));
     CouplerOptions coupler_options{options.count("run-id") ? options.at("run-id") : scene.name,
                                    folder, hub->endpoint(), options.count("progress") > 0, options};
+    coupler_options.scene_digest = contentDigest(readStateFile(options.at("scene")));
+    std::map<std::string, std::string> restore_files;
+    if (options.count("restart")) {
+      std::vector<std::string> skipped;
+      const CheckpointManifest manifest =
+          CheckpointStore(folder, coupler_options.scene_digest).latest(skipped);
+      for (const auto& why : skipped)
+        std::cerr << "flexdie-coupler: checkpoint skipped: " << why << std::endl;
+      std::cerr << "flexdie-coupler: restarting from the checkpoint of increment "
+                << manifest.increment << " in " << manifest.folder << std::endl;
+      for (const auto& p : scene.participants) {
+        if (!manifest.files.count(p.role))
+          throw UserError("cannot restart: the checkpoint " + manifest.folder +
+                          " has no state of participant '" + p.role + "'");
+        restore_files[p.role] = manifest.fileOf(p.role);
+      }
+      coupler_options.restart = manifest;
+    }
     coupler = std::make_unique<Coupler>(scene, coupler_options);
     admission = std::make_unique<ParticipantAdmission>(scene, coupler_options.run_id, folder);
+    admission->setRestoreFiles(restore_files);
 
     if (options.count("launch")) {
       setenv("PYTHONPATH", data.python.lexically_normal().c_str(), 1);

@@ -40,9 +40,9 @@ double polygonVolume(const std::vector<Eigen::Vector2d>& ring) {
 DieModel::DieModel(const DieParameters& die, const SceneParameters& scene)
     : parameters_(checked(die)), write_vtk_(scene.output.vtk) {
   const RectangleDomain domain{0.0, parameters_.radius, 0.0, parameters_.height};
-  body_ = std::make_unique<EfgSolidBody>(
-      domain, parameters_.nodes_radial, parameters_.nodes_axial, parameters_.meshfree,
-      parameters_.perturbation, makeDieMaterialLaw(parameters_));
+  body_ = std::make_unique<EfgSolidBody>(domain, parameters_.nodes_radial, parameters_.nodes_axial,
+                                         parameters_.meshfree, parameters_.perturbation,
+                                         makeDieMaterialLaw(parameters_));
   const double factor = parameters_.boundary_penalty_factor;
   if (parameters_.symmetry_axis) axis_ = body_->addPenalty(DomainSide::Inner, 0, factor);
   if (parameters_.container_wall) wall_ = body_->addPenalty(DomainSide::Outer, 0, factor);

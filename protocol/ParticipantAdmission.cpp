@@ -52,8 +52,8 @@ std::string ParticipantAdmission::admit(std::unique_ptr<Channel> channel) {
     }
     return "handshake refused: " + refused;
   }
-  channel->setPeerShape({hello.interface_dofs(),
-                         static_cast<unsigned>(hello.geometry().points_size() / 2), true});
+  channel->setPeerShape(
+      {hello.interface_dofs(), static_cast<unsigned>(hello.geometry().points_size() / 2), true});
   wire::Envelope welcome;
   welcome.mutable_welcome()->set_run_id(run_id_);
   welcome.mutable_welcome()->set_output_folder(output_folder_);

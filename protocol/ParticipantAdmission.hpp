@@ -3,8 +3,9 @@
 // answers at once with Welcome (run id, output folder). A channel whose first message is not a
 // valid Hello of a missing role with the coupler's run id is dropped, never obeyed: admit()
 // returns why (a well-formed Hello is answered with Abort naming the refusal first), and the
-// handshake goes on waiting for the scene's roles. An admitted participant becomes a RemoteParticipant, its channel sized by its Hello
-// (n interface DOFs, m points). The run starts when every role of the scene is admitted.
+// handshake goes on waiting for the scene's roles. An admitted participant becomes a
+// RemoteParticipant, its channel sized by its Hello (n interface DOFs, m points). The run starts
+// when every role of the scene is admitted.
 #pragma once
 
 #include <map>
@@ -20,15 +21,16 @@ namespace flexdie {
 
 class ParticipantAdmission {
  public:
-  ParticipantAdmission(const SceneParameters& scene, std::string run_id,
-                       std::string output_folder);
+  ParticipantAdmission(const SceneParameters& scene, std::string run_id, std::string output_folder);
 
   // Receives one participant's Hello (waiting up to numerics.handshake_timeout_s) and answers.
   // Returns "" when the participant is admitted, else why its channel was dropped.
   std::string admit(std::unique_ptr<Channel> channel);
   // A restart: each role's Welcome names its state file (role -> path); a participant whose
   // Hello says it has no checkpoints is then refused, naming its role.
-  void setRestoreFiles(std::map<std::string, std::string> files) { restore_files_ = std::move(files); }
+  void setRestoreFiles(std::map<std::string, std::string> files) {
+    restore_files_ = std::move(files);
+  }
   // admit() for each channel (in one process: a dropped channel is an error), then checks that
   // every role arrived.
   void admitAll(std::vector<std::unique_ptr<Channel>> channels);

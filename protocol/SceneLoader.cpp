@@ -107,6 +107,8 @@ void readCoupling(const SceneReader& in, const Node& root, SceneParameters& scen
     scene.output.vtk = in.flag(o, "vtk", false);
     scene.output.plots = in.flag(o, "plots", false);
     scene.output.coupling_study = in.flag(o, "coupling_study", false);
+    scene.output.checkpoint_every_increments =
+        in.integer(o, "checkpoint_every_increments", {0, 1e9}, 0);
   }
   if (in.has(root, "numerics")) {
     const Node n = in.child(root, "numerics");

@@ -320,9 +320,9 @@ CorrectionSystem SheetModel::condenseCorrection() {
 
 void SheetModel::applyCorrection(const Eigen::VectorXd& x) {
   if (!before_correction_)  // the committed trial's state
-    before_correction_ = Saved{body_,           pressure_,       interface_force_,
-                               contact_force_,  last_residual_norm_, residual_f_int_,
-                               residual_f_hat_, step_dq_};
+    before_correction_ = Saved{
+        body_,           pressure_,       interface_force_, contact_force_, last_residual_norm_,
+        residual_f_int_, residual_f_hat_, step_dq_};
   if (!x.allFinite() || x.size() != Eigen::Index(interface_unknowns_.size()))
     throw NumericalBreakdown("sheet: interface correction of size " + std::to_string(x.size()) +
                              " not finite or of the wrong size, increment " +
@@ -431,9 +431,9 @@ void SheetModel::writeOutput(const OutputRequest& request) {
     er[i] = body_.meridionalStrain(i);
     et[i] = body_.circumferentialStrain(i);
     en[i] = body_.thicknessStrain(i);
-    out << formatNumber(node.x0(0)) << ',' << formatNumber(node.x(0)) << ',' << formatNumber(node.x(1))
-        << ',' << formatNumber(t[i]) << ',' << formatNumber(er[i]) << ',' << formatNumber(et[i])
-        << ',' << formatNumber(en[i]) << '\n';
+    out << formatNumber(node.x0(0)) << ',' << formatNumber(node.x(0)) << ','
+        << formatNumber(node.x(1)) << ',' << formatNumber(t[i]) << ',' << formatNumber(er[i]) << ','
+        << formatNumber(et[i]) << ',' << formatNumber(en[i]) << '\n';
   }
   if (!out) throw UserError("sheet: writing " + path + " failed");
   VtkPolyData vtk(x, VtkPolyData::Topology::Polyline);

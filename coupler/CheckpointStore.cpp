@@ -1,0 +1,106 @@
+#include "coupler/CheckpointStore.hpp"
+
+#include <algorithm>
+#include <filesystem>
+#include <sstream>
+
+#include "base/Error.hpp"
+#include "base/Version.hpp"
+#include "protocol/Version.hpp"
+
+namespace flexdie {
+namespace {
+constexpr const char* kManifestHeader = "flexdie checkpoint 1";
+}
+
+CheckpointStore::CheckpointStore(std::string output_folder, std::string scene_digest)
+    : root_(std::move(output_folder) + "/checkpoint"), scene_digest_(std::move(scene_digest)) {}
+
+std::string CheckpointStore::folderOf(long increment) const {
+  return root_ + "/" + std::to_string(increment);
+}
+
+std::string CheckpointStore::fileOf(long increment, const std::string& name) const {
+  return folderOf(increment) + "/" + name + ".state";
+}
+
+void CheckpointStore::complete(long increment,
+                               const std::map<std::string, StateFileInfo>& files) const {
+  std::ostringstream m;
+  m << kManifestHeader << "\nscene_digest " << scene_digest_ << "\nsoftware " << kSoftwareVersion
+    << "\nprotocol " << kProtocolVersion << "\nincrement " << increment << '\n';
+  for (const auto& [name, info] : files)
+    m << "file " << name << ' ' << info.bytes << ' ' << info.digest << '\n';
+  writeStateFile(folderOf(increment) + "/manifest", m.str());
+  const std::vector<long> all = increments();
+  for (std::size_t i = 2; i < all.size(); ++i) std::filesystem::remove_all(folderOf(all[i]));
+}
+
+std::vector<long> CheckpointStore::increments() const {
+  std::vector<long> found;
+  std::error_code error;
+  for (const auto& entry : std::filesystem::directory_iterator(root_, error)) {
+    const std::string name = entry.path().filename().string();
+    if (!name.empty() && std::all_of(name.begin(), name.end(), ::isdigit))
+      found.push_back(std::stol(name));
+  }
+  std::sort(found.rbegin(), found.rend());
+  return found;
+}
+
+std::string CheckpointStore::check(const std::string& folder, CheckpointManifest& out) const {
+  const std::string manifest = folder + "/manifest";
+  if (!std::filesystem::exists(manifest)) return manifest + " is missing (a torn checkpoint)";
+  std::istringstream in(readStateFile(manifest));
+  std::string line, key;
+  std::getline(in, line);
+  if (line != kManifestHeader) return manifest + " is not a flexdie checkpoint manifest";
+  std::map<std::string, std::string> fields;
+  while (in >> key) {
+    if (key == "file") {
+      std::string name;
+      StateFileInfo info;
+      in >> name >> info.bytes >> info.digest;
+      out.files[name] = info;
+    } else {
+      in >> fields[key];
+    }
+  }
+  if (fields["scene_digest"] != scene_digest_)
+    return manifest + " is of another scene file (digest " + fields["scene_digest"] +
+           ", this scene's " + scene_digest_ + ")";
+  if (fields["software"] != kSoftwareVersion ||
+      fields["protocol"] != std::to_string(kProtocolVersion))
+    return manifest + " is of flexdie " + fields["software"] + " (protocol " + fields["protocol"] +
+           "), this is " + kSoftwareVersion + " (protocol " + std::to_string(kProtocolVersion) +
+           ")";
+  out.increment = std::stol(fields["increment"].empty() ? "0" : fields["increment"]);
+  out.folder = folder;
+  if (!out.files.count("coupler")) return manifest + " lists no coupler state";
+  for (const auto& [name, info] : out.files) {
+    const std::string file = out.fileOf(name);
+    std::error_code error;
+    const auto size = std::filesystem::file_size(file, error);
+    if (error || std::int64_t(size) != info.bytes)
+      return file + " is missing or truncated (" + std::to_string(error ? 0 : size) + " of " +
+             std::to_string(info.bytes) + " bytes)";
+    if (contentDigest(readStateFile(file)) != info.digest)
+      return file + " does not match its digest";
+  }
+  return {};
+}
+
+CheckpointManifest CheckpointStore::latest(std::vector<std::string>& skipped) const {
+  for (long k : increments()) {
+    CheckpointManifest m;
+    const std::string why = check(folderOf(k), m);
+    if (why.empty()) return m;
+    skipped.push_back(why);
+  }
+  std::string reasons;
+  for (const auto& s : skipped) reasons += "\n  skipped: " + s;
+  throw UserError("cannot restart: no usable checkpoint in " + root_ + reasons +
+                  "\n(run the scene anew without --restart)");
+}
+
+}  // namespace flexdie
