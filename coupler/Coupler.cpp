@@ -74,7 +74,7 @@ void Coupler::setParticipants(std::vector<std::unique_ptr<ParticipantLink>> part
 }
 
 long Coupler::run() {
-  bool ends = false;
+  bool ends = ended_;
   while (!ends) {
     if (increment_ >= scene_.end.max_increments)
       throw NumericalBreakdown("the run did not reach its end condition within max_increments = " +
@@ -165,6 +165,7 @@ void Coupler::step(bool& ends) {
                   solution);
   progress_.show(increment_, merged_, decision, statistics_.elapsed(), ends);
   checkPenetration();
+  ended_ = ends;
   if (checkpoint_due_) writeCheckpoint(committed);
   if (goes_on) takeNextCondensed(committed);
 }
@@ -574,6 +575,7 @@ void Coupler::saveState(StateWriter& out) const {
   out.put(last_r_min_);
   out.putInt(failed_iterations_);
   out.putInt(iterate_from_);
+  out.putBool(ended_);
   out.put(merged_);
   out.put(interface_mismatch_);
   out.putInt(static_cast<std::int64_t>(control_.targets().size()));
@@ -595,6 +597,7 @@ void Coupler::restoreState(StateReader& in) {
   last_r_min_ = in.get();
   failed_iterations_ = int(in.getInt());
   iterate_from_ = in.getInt();
+  ended_ = in.getBool();
   merged_ = in.getMap();
   interface_mismatch_ = in.getMap();
   in.check(in.getInt() == static_cast<std::int64_t>(control_.targets().size()),

@@ -185,6 +185,7 @@ class Coupler {
   RMinimumControl control_;
   CheckpointStore checkpoints_;
   bool checkpoint_due_ = false;  // this increment ends with a checkpoint
+  bool ended_ = false;           // the end condition is reached (a restart from the last one)
   // Equilibrium iteration back-off (Coupler::step).
   static constexpr long kMaxEquilibriumBackoff = 64;
   int failed_iterations_ = 0;  // undone iterations in a row

@@ -18,7 +18,7 @@ add_dependencies(test_coupled_identity flexdie-coupler flexdie-sheet flexdie-die
 gtest_discover_tests(test_coupled_identity PROPERTIES TIMEOUT 120)
 
 # Failure behaviour and the launcher, driven from Python (Debian's /usr/bin/python3).
-foreach(name failures launcher hydraulic_bulge coupled_checks hard_cases full_scene_a usage python_die)
+foreach(name failures launcher hydraulic_bulge coupled_checks hard_cases full_scene_a usage python_die restart)
   add_test(NAME integration.${name}
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_${name}.py -v)
   set_tests_properties(integration.${name} PROPERTIES TIMEOUT 300

@@ -1,0 +1,151 @@
+"""Checkpoint and restart (docs/protocol.md, "Checkpoint and restart") on a coarse scene A.
+
+Each test kills one of the three processes with SIGKILL at a random increment (the coupler from
+outside, the sheet and the die half-way through writing a checkpoint file, through the test hook
+FLEXDIE_TEST_KILL_DURING_CHECKPOINT), restarts with --restart and compares history.csv (every
+non-timing column) and the profile files with an uninterrupted run: identical bytes. The
+refusals: a checkpoint of another scene file, of another software version, a truncated state
+file (the previous good checkpoint is used).
+Environment (set by CTest): FLEXDIE_BIN, FLEXDIE_SOURCE, PYTHONPATH.
+"""
+import csv
+import filecmp
+import glob
+import os
+import random
+import shutil
+import signal
+import subprocess
+import tempfile
+import time
+import unittest
+
+BIN = os.environ["FLEXDIE_BIN"]
+SCENE = os.path.join(os.environ["FLEXDIE_SOURCE"], "tests", "integration", "scenes",
+                     "restart_scene_a.textproto")
+COUPLER = os.path.join(BIN, "flexdie-coupler")
+EVERY = 10  # the scene's output.checkpoint_every_increments
+
+
+def run(output, *extra, env=None):
+    return subprocess.run([COUPLER, "--scene", SCENE, "--launch", "--output", output, *extra],
+                          capture_output=True, text=True, timeout=240, env=env)
+
+
+def restart(output, scene=SCENE):
+    return subprocess.run([COUPLER, "--scene", scene, "--launch", "--restart", output],
+                          capture_output=True, text=True, timeout=240)
+
+
+def physical_rows(path):
+    """history.csv without its timing columns (seconds.*, time.*, bytes.*)."""
+    with open(path) as f:
+        rows = list(csv.reader(f))
+    keep = [i for i, name in enumerate(rows[0])
+            if not name.startswith(("seconds.", "time.", "bytes."))]
+    return [[row[i] for i in keep] for row in rows]
+
+
+class Restart(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.mkdtemp(prefix="flexdie_restart_")
+        cls.full = os.path.join(cls.tmp, "full")
+        done = run(cls.full)
+        assert done.returncode == 0, done.stderr
+        cls.increments = len(physical_rows(os.path.join(cls.full, "history.csv"))) - 1
+        cls.random = random.Random(int(os.environ.get("FLEXDIE_TEST_SEED", "0")) or None)
+
+    @classmethod
+    def tearDownClass(cls):
+        shutil.rmtree(cls.tmp, ignore_errors=True)
+
+    def assertSameRun(self, output):
+        self.assertEqual(physical_rows(os.path.join(self.full, "history.csv")),
+                         physical_rows(os.path.join(output, "history.csv")))
+        profiles = sorted(os.path.basename(p) for p in glob.glob(os.path.join(self.full, "*.csv"))
+                          if not p.endswith("history.csv"))
+        self.assertTrue(profiles)
+        for name in profiles:
+            self.assertTrue(filecmp.cmp(os.path.join(self.full, name), os.path.join(output, name),
+                                        shallow=False), name)
+
+    def restartAndCompare(self, output, expect_from=None):
+        done = restart(output)
+        self.assertEqual(done.returncode, 0, done.stderr)
+        if expect_from is not None:
+            self.assertIn("restarting from the checkpoint of increment %d" % expect_from,
+                          done.stderr)
+        self.assertSameRun(output)
+        return done
+
+    def killedDuringWrite(self, role):
+        k = EVERY * self.random.randint(2, self.increments // EVERY - 2)
+        output = os.path.join(self.tmp, "killed_" + role)
+        env = dict(os.environ, FLEXDIE_TEST_KILL_DURING_CHECKPOINT="/checkpoint/%d/%s.state" % (k, role))
+        self.assertNotEqual(run(output, env=env).returncode, 0)
+        self.assertFalse(os.path.exists(os.path.join(output, "checkpoint", str(k), "manifest")))
+        done = self.restartAndCompare(output, expect_from=k - EVERY)
+        self.assertIn("checkpoint/%d/manifest is missing" % k, done.stderr)
+
+    def test_sheet_killed_while_writing_its_checkpoint(self):
+        self.killedDuringWrite("sheet")
+
+    def test_die_killed_while_writing_its_checkpoint(self):
+        self.killedDuringWrite("die")
+
+    def test_coupler_killed_while_writing_its_checkpoint(self):
+        self.killedDuringWrite("coupler")
+
+    def test_coupler_killed_at_a_random_increment(self):
+        output = os.path.join(self.tmp, "coupler_kill9")
+        stop_at = self.random.randint(3 * EVERY, self.increments - 2 * EVERY)
+        p = subprocess.Popen([COUPLER, "--scene", SCENE, "--launch", "--output", output],
+                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        history = os.path.join(output, "history.csv")
+        while p.poll() is None:
+            if os.path.exists(history) and sum(1 for _ in open(history)) > stop_at:
+                p.send_signal(signal.SIGKILL)
+                break
+            time.sleep(0.01)
+        p.wait()
+        # The orphaned participants notice the coupler is gone and stop.
+        time.sleep(0.5)
+        self.restartAndCompare(output)
+
+    def test_refusals(self):
+        output = os.path.join(self.tmp, "refused")
+        shutil.copytree(self.full, output, ignore=shutil.ignore_patterns("*.ipc"))
+        latest = max(int(k) for k in os.listdir(os.path.join(output, "checkpoint")))
+        previous = latest - (latest % EVERY or EVERY)
+        # Another scene file (the same scene with a comment more): refused, naming the digest.
+        other = os.path.join(self.tmp, "other_scene.textproto")
+        with open(SCENE) as f, open(other, "w") as g:
+            g.write(f.read() + "\n# another file\n")
+        done = restart(output, scene=other)
+        self.assertNotEqual(done.returncode, 0)
+        self.assertIn("is of another scene file", done.stderr)
+        self.assertIn("no usable checkpoint", done.stderr)
+        # Another version: refused, the previous good checkpoint used.
+        manifest = os.path.join(output, "checkpoint", str(latest), "manifest")
+        with open(manifest) as f:
+            text = f.read()
+        with open(manifest, "w") as f:
+            f.write(text.replace("software ", "software 99."))
+        # A truncated state file of the previous one: skipped too, nothing is left.
+        die = os.path.join(output, "checkpoint", str(previous), "die.state")
+        os.truncate(die, os.path.getsize(die) // 2)
+        done = restart(output)
+        self.assertNotEqual(done.returncode, 0)
+        self.assertIn("is of flexdie 99.", done.stderr)
+        self.assertIn("die.state is missing or truncated", done.stderr)
+        # With the version put back, the latest is used again.
+        with open(manifest, "w") as f:
+            f.write(text)
+        done = restart(output)
+        self.assertEqual(done.returncode, 0, done.stderr)
+        self.assertIn("restarting from the checkpoint of increment %d" % latest, done.stderr)
+
+
+if __name__ == "__main__":
+    unittest.main()
