@@ -1,5 +1,7 @@
 #include "coupler/HistoryWriter.hpp"
 
+#include <fstream>
+
 #include "base/Error.hpp"
 
 namespace flexdie {
@@ -25,8 +27,26 @@ const char* const kCoupling[] = {
     "die_indefinite_tangent"};
 }  // namespace
 
-HistoryWriter::HistoryWriter(const std::string& path, const std::vector<std::string>& roles)
-    : file_(path), path_(path) {
+namespace {
+// The header and the first `rows` rows of the file at `path`; UserError when it has fewer.
+std::string keptRows(const std::string& path, long rows) {
+  std::ifstream in(path);
+  std::string kept, line;
+  for (long k = 0; k <= rows; ++k) {
+    if (!std::getline(in, line))
+      throw UserError("cannot restart: " + path + " has fewer than the checkpoint's " +
+                      std::to_string(rows) + " rows");
+    kept += line + '\n';
+  }
+  return kept;
+}
+}  // namespace
+
+HistoryWriter::HistoryWriter(const std::string& path, const std::vector<std::string>& roles,
+                             long resume_rows)
+    : path_(path) {
+  const std::string kept = resume_rows >= 0 ? keptRows(path, resume_rows) : std::string();
+  file_.open(path, std::ios::trunc);
   if (!file_) throw UserError("cannot write '" + path + "': check the output folder's permissions");
   for (const auto& role : roles) columns_.push_back("residual_norm." + role);
   columns_.insert(columns_.end(), std::begin(kChecks), std::end(kChecks));
@@ -35,6 +55,11 @@ HistoryWriter::HistoryWriter(const std::string& path, const std::vector<std::str
   // The interface part of the residual-force correction: |G^T f_c - F| / |G^T f_c| of each
   // participant at the increment's start (coupler/InterfaceForceCorrection.hpp).
   for (const auto& role : roles) columns_.push_back("interface_mismatch." + role);
+  if (resume_rows >= 0) {
+    file_ << kept;
+    file_.flush();
+    return;
+  }
   file_ << "increment,stroke,pressure,h,piston_force,pole_thickness,r_min,limit,residual_norm";
   for (const auto& c : columns_) file_ << ',' << c;
   file_ << '\n';

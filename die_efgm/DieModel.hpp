@@ -53,6 +53,9 @@ class DieModel final : public CoupledParticipant {
   void revertCorrection() override;
   double residualNorm() override { return outOfBalanceNorm(); }
   Summary currentSummary() const override { return summary(); }
+  bool savesState() const override { return true; }
+  void saveState(StateWriter& out) const override;
+  void restoreState(StateReader& in) override;
   // <folder>/die_<tag>.csv (and .vtp with output.vtk): the per-node fields (DieNodalOutput).
   void writeOutput(const OutputRequest& request) override;
 

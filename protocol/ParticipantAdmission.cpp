@@ -30,6 +30,10 @@ std::string ParticipantAdmission::refusal(const wire::Hello& hello) const {
     return admitted_.count(hello.role())
                ? "role '" + role + "' connected twice"
                : "role '" + role + "' is not a participant of scene '" + scene_name_ + "'";
+  if (restore_files_.count(hello.role()) && !hello.saves_state())
+    return "participant '" + role + "' (" + printableText(hello.software(), 64) +
+           ") does not support checkpoints: it cannot restart from " +
+           restore_files_.at(hello.role()) + " (run the scene anew without --restart)";
   return {};
 }
 
@@ -58,9 +62,11 @@ std::string ParticipantAdmission::admit(std::unique_ptr<Channel> channel) {
   wire::Envelope welcome;
   welcome.mutable_welcome()->set_run_id(run_id_);
   welcome.mutable_welcome()->set_output_folder(output_folder_);
+  if (const auto file = restore_files_.find(hello.role()); file != restore_files_.end())
+    welcome.mutable_welcome()->set_restore_file(file->second);
   channel->send(welcome, 0);
-  admitted_[hello.role()] = std::make_unique<RemoteParticipant>(std::move(channel), hello.role(),
-                                                                hello.software(), reply_timeout_s_);
+  admitted_[hello.role()] = std::make_unique<RemoteParticipant>(
+      std::move(channel), hello.role(), hello.software(), reply_timeout_s_, hello.saves_state());
   return {};
 }
 

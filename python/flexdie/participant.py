@@ -1,4 +1,4 @@
-"""The participant's side of the flexdie wire protocol (version 6), in Python.
+"""The participant's side of the flexdie wire protocol (version 7), in Python.
 
 docs/protocol.md is the contract; this module is one implementation of it, as small as
 CoSimIO's call set:

@@ -20,7 +20,7 @@ gtest_discover_tests(test_coupled_identity PROPERTIES LABELS integration TIMEOUT
 
 # Failure behaviour, the launcher and the coupled runs, driven from Python: label integration
 # for the coarse scenes and stand-ins, slow for the full scenes and the hard cases.
-set(flexdie_python_integration failures launcher coupled_checks usage python_die)
+set(flexdie_python_integration failures launcher coupled_checks usage python_die restart)
 set(flexdie_python_slow hydraulic_bulge hard_cases full_scene_a)
 foreach(name ${flexdie_python_integration} ${flexdie_python_slow})
   set(label integration)

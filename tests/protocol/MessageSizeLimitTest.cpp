@@ -1,6 +1,7 @@
 // protocol/MessageSizeLimit: the bound of docs/protocol.md, "Message size", holds for the
 // largest message a participant can send, and the numbers of the formula are the documented ones.
 #include "protocol/MessageSizeLimit.hpp"
+#include "protocol/Version.hpp"
 
 #include <gtest/gtest.h>
 
@@ -37,7 +38,7 @@ void fullCondensed(unsigned n, unsigned m, wire::Condensed& c) {
 TEST(MessageSizeLimit, HoldsTheLargestCorrectionOfAnInterface) {
   const unsigned n = 120, m = 90;
   wire::Envelope e;
-  e.set_protocol_version(6);
+  e.set_protocol_version(kProtocolVersion);
   e.set_sender("sheet");
   e.set_increment(123456);
   auto& c = *e.mutable_correction();
