@@ -30,7 +30,7 @@ struct CommitOrder {
   std::vector<std::string> output_tags;  // outputs to write after committing (none when iterating)
   Eigen::VectorXd contact_forces;        // 2 m total contact forces [N]; empty: no contact
   bool equilibrium_iteration = false;
-  std::optional<IncrementLoad> next;     // the run goes on: condense increment k + 1 at once
+  std::optional<IncrementLoad> next;  // the run goes on: condense increment k + 1 at once
   // Non-empty (only without equilibrium_iteration): write the committed state to this file
   // before condensing `next` (docs/protocol.md, "Checkpoint and restart").
   std::string checkpoint_file;

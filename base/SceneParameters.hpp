@@ -87,7 +87,7 @@ struct OutputParameters {
   std::string folder;  // default "out/<scene name>"
   bool vtk = false;
   bool plots = false;
-  bool coupling_study = false;  // condition estimate of the interface matrix in history.csv
+  bool coupling_study = false;          // condition estimate of the interface matrix in history.csv
   int checkpoint_every_increments = 0;  // 0: checkpoints at the end and on SIGINT/SIGTERM only
 };
 

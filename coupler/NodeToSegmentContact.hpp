@@ -31,17 +31,17 @@
 #pragma once
 
 #include <map>
-#include <string>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "base/ResidualForceCorrection.hpp"
 #include "base/SceneParameters.hpp"
+#include "base/StateArchive.hpp"
 #include "coupler/InterfaceSystem.hpp"
 #include "coupler/PenaltyCoulombLaw.hpp"
 #include "coupler/RMinimumControl.hpp"
 #include "coupler/RigidToolSurface.hpp"
-#include "base/StateArchive.hpp"
 
 namespace flexdie {
 
@@ -150,7 +150,7 @@ class NodeToSegmentContact {
   double normal_factor_, tangential_factor_;
   bool set_up_ = false;
   std::optional<std::vector<ContactPoint>> restored_;  // restoreState(), until prepare()
-  double last_r_min_ = 1;    // of the last committed increment
+  double last_r_min_ = 1;                              // of the last committed increment
   bool correcting_ = false;  // between prepareCorrection and commitCorrection
   // The gap term is a correction like the participants' out-of-balance forces
   // (base/ResidualForceCorrection.hpp); in the equilibrium iteration it is applied in full.

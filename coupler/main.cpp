@@ -15,11 +15,11 @@
 
 #include "base/Error.hpp"
 #include "base/ProcessMemory.hpp"
+#include "base/StateFile.hpp"
+#include "coupler/CheckpointStore.hpp"
 #include "coupler/Coupler.hpp"
 #include "coupler/ProcessLauncher.hpp"
 #include "protocol/ParticipantAdmission.hpp"
-#include "base/StateFile.hpp"
-#include "coupler/CheckpointStore.hpp"
 #include "protocol/ParticipantProcess.hpp"
 #include "protocol/PrintableText.hpp"
 #include "protocol/RunRecordWriter.hpp"
@@ -173,9 +173,10 @@ int main(int argc, char** argv) {
     }
     const auto& options = *parsed;
     const SceneParameters scene = loadScene(options.at("scene"));
-    const std::string folder = fs::absolute(
-        options.count("restart") ? options.at("restart")
-                                 : (options.count("output") ? options.at("output") : scene.output.folder));
+    const std::string folder =
+        fs::absolute(options.count("restart")
+                         ? options.at("restart")
+                         : (options.count("output") ? options.at("output") : scene.output.folder));
     if (options.count("restart") && options.count("output") &&
         fs::absolute(options.at("output")) != fs::absolute(options.at("restart")))
       throw UserError("--restart DIR writes into DIR: leave out --output" + kHint);

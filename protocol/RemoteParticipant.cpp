@@ -6,8 +6,7 @@
 namespace flexdie {
 
 RemoteParticipant::RemoteParticipant(std::unique_ptr<Channel> channel, std::string role,
-                                     std::string software, double reply_timeout_s,
-                                     bool saves_state)
+                                     std::string software, double reply_timeout_s, bool saves_state)
     : channel_(std::move(channel)),
       role_(std::move(role)),
       software_(std::move(software)),

@@ -47,8 +47,8 @@ class RemoteParticipant final : public ParticipantLink {
   std::string role_;
   std::string software_;
   double reply_timeout_s_;
-  bool saves_state_;  // Hello.saves_state
-  long increment_ = 0;           // of the last message sent
+  bool saves_state_;              // Hello.saves_state
+  long increment_ = 0;            // of the last message sent
   bool committed_asked_ = false;  // the last CorrectionIncrement carried `next`
   bool next_missing_ = false;     // the last Committed lacked the `next` asked for
   bool next_asked_ = false;       // the last Commit or Settle carried `next`

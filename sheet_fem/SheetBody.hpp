@@ -11,9 +11,9 @@
 #include <vector>
 
 #include "base/CoupledParticipant.hpp"
-#include "base/StateArchive.hpp"
 #include "base/GaussLegendreRule.hpp"
 #include "base/SheetParameters.hpp"
+#include "base/StateArchive.hpp"
 #include "sheet_fem/J2PlaneStressPlasticity.hpp"
 #include "sheet_fem/MindlinShellElement.hpp"
 
