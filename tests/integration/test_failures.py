@@ -391,6 +391,8 @@ class Strangers(unittest.TestCase):
     def scene_file(self, folder):
         with open(scene("long_chains.textproto")) as f:
             text = f.read().replace("increments: 1000000", "increments: 1500")
+        # The copy lives elsewhere: {scene} would name its folder, so the fixture by full path.
+        text = text.replace("{scene}/../../fixtures", os.path.join(os.environ["FLEXDIE_SOURCE"], "tests", "fixtures"))
         path = os.path.join(folder, "strangers.textproto")
         with open(path, "w") as f:
             f.write(text)
