@@ -30,7 +30,7 @@ EfgSolidBody::EfgSolidBody(const RectangleDomain& domain, int nodes_radial, int 
       shapes_(std::make_unique<MlsShapeFunctions>(*cloud_, meshfree)),
       weak_form_(*material_, kinematics, meshfree.volumetric_projection),
       penalties_(*cloud_, *shapes_, meshfree.gauss_order, axisymmetric()),
-      stabilization_(2 * cloud_->size(), meshfree.nodal_stabilization, material_->shearModulus()) {
+      stabilization_(2 * cloud_->size(), meshfree, material_->shearModulus()) {
   if (meshfree.cell_intervals < 1 || meshfree.cell_intervals > 4)
     throw UserError("die cell_intervals must lie in [1, 4]");
   addPoints(domain, nodes_radial, nodes_axial);

@@ -1,11 +1,18 @@
 #include "die_efgm/NodalStabilization.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace flexdie {
 
-NodalStabilization::NodalStabilization(Eigen::Index dofs, double alpha, double shear_modulus)
-    : alpha_(alpha), shear_modulus_(shear_modulus), force_(Eigen::VectorXd::Zero(dofs)) {}
+NodalStabilization::NodalStabilization(Eigen::Index dofs, const MeshfreeParameters& meshfree,
+                                       double shear_modulus)
+    : alpha_(meshfree.nodal_stabilization),
+      pressure_gain_(meshfree.nodal_stabilization_pressure_gain),
+      pressure_scale_(meshfree.nodal_stabilization_pressure_scale),
+      shear_modulus_(shear_modulus),
+      force_(Eigen::VectorXd::Zero(dofs)) {}
 
 void NodalStabilization::addPoint(const NodalIntegrationPoint& point) {
   const Eigen::Index n = Eigen::Index(point.shape.nodes.size());
@@ -15,8 +22,19 @@ void NodalStabilization::addPoint(const NodalIntegrationPoint& point) {
   gram_.push_back(std::move(gram));
 }
 
+double NodalStabilization::factor(double pressure) const {
+  if (pressure_gain_ == 0.0) return alpha_;
+  return alpha_ + pressure_gain_ * std::min(1.0, pressure / (pressure_scale_ * shear_modulus_));
+}
+
 double NodalStabilization::modulus(const MaterialPoint& p) const {
-  return alpha_ * (shear_modulus_ + std::abs(p.sigma.trace()) / 3.0);
+  const double pressure = std::abs(p.sigma.trace()) / 3.0;
+  return factor(pressure) * (shear_modulus_ + pressure);
+}
+
+double NodalStabilization::criticalPressure(double alpha, double beta, double shear_modulus) {
+  if (alpha >= beta) return std::numeric_limits<double>::infinity();
+  return alpha * shear_modulus / (beta - alpha);
 }
 
 void NodalStabilization::addTangent(int index, const MaterialPoint& point,

@@ -8,6 +8,7 @@ add_executable(test_die_efgm
   StabilizedNodalQuadratureTest.cpp
   MaterialLawTest.cpp
   MlsShapeFunctionsTest.cpp
+  NodalStabilizationTest.cpp
   RigidRotationTest.cpp
 )
 target_link_libraries(test_die_efgm PRIVATE flexdie_die_efgm GTest::gtest_main)

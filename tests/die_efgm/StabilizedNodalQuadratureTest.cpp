@@ -176,9 +176,13 @@ TEST(StabilizedNodalQuadrature, SubcellDifferencesVanishForLinearFields) {
   }
 }
 
-TEST(StabilizedNodalQuadrature, TangentIsTheDerivativeOfTheInternalForce) {
+// At the stabilization's fixed factor and with the pressure-adaptive one (its full gain above
+// |p| = 0.5 G, which the compressed state reaches at some points and not at others).
+void tangentIsTheDerivativeOfTheInternalForce(double gain) {
   MeshfreeParameters mp;
   mp.integration = DieIntegration::StabilizedNodal;
+  mp.nodal_stabilization_pressure_gain = gain;
+  mp.nodal_stabilization_pressure_scale = 0.5;
   EfgSolidBody body(RectangleDomain{0.0, 5.0, 0.0, 4.0}, 7, 6, mp, CloudPerturbation{0.2, 3},
                            std::make_unique<MooneyRivlin>(MooneyRivlinMaterial{1.0, 0.2, 60.0}));
   // A deformed, stressed state: a non-uniform compression, in ten increments.
@@ -195,8 +199,12 @@ TEST(StabilizedNodalQuadrature, TangentIsTheDerivativeOfTheInternalForce) {
   body.commitIncrement(du, 12);
   const Eigen::VectorXd Kdu = K * du;
   const double remainder = (body.internalForce() - f0 - Kdu).norm() / Kdu.norm();
-  std::printf("[ measured ] |f(u + du) - f(u) - K du| / |K du| = %.2e\n", remainder);
-  EXPECT_LT(remainder, 1e-3);
+  std::printf("[ measured ] gain %g: |f(u + du) - f(u) - K du| / |K du| = %.2e\n", gain, remainder);
+  EXPECT_LT(remainder, 1e-3) << "gain " << gain;
+}
+
+TEST(StabilizedNodalQuadrature, TangentIsTheDerivativeOfTheInternalForce) {
+  for (double gain : {0.0, 1.0}) tangentIsTheDerivativeOfTheInternalForce(gain);
 }
 
 }  // namespace
