@@ -47,10 +47,11 @@ struct MeshfreeParameters {
   // [0, 10]. Background cells ignore it, as nodal integration ignores cell_intervals and
   // DieParameters::strain_increment_cell_mean (each point is its own cell).
   double nodal_stabilization = 1.0;
-  // Pressure-adaptive stabilization: alpha(p) = alpha0 + gain min(1, |p| / (scale G)) with
-  // alpha0 = nodal_stabilization (NodalStabilization::factor); gain [0, 10], scale [0.1, 1000].
-  // gain 0: alpha = alpha0 at every pressure.
+  // Pressure-adaptive stabilization: alpha(p) = alpha0 + gain clamp((|p| / G - onset) / scale,
+  // 0, 1) with alpha0 = nodal_stabilization (NodalStabilization::factor); gain [0, 10], onset
+  // [0, 1000], scale [0.1, 1000]. gain 0: alpha = alpha0 at every pressure.
   double nodal_stabilization_pressure_gain = 0.0;
+  double nodal_stabilization_pressure_onset = 0.0;
   double nodal_stabilization_pressure_scale = 10.0;
 };
 

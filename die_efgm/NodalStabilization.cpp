@@ -10,6 +10,7 @@ NodalStabilization::NodalStabilization(Eigen::Index dofs, const MeshfreeParamete
                                        double shear_modulus)
     : alpha_(meshfree.nodal_stabilization),
       pressure_gain_(meshfree.nodal_stabilization_pressure_gain),
+      pressure_onset_(meshfree.nodal_stabilization_pressure_onset),
       pressure_scale_(meshfree.nodal_stabilization_pressure_scale),
       shear_modulus_(shear_modulus),
       force_(Eigen::VectorXd::Zero(dofs)) {}
@@ -24,7 +25,8 @@ void NodalStabilization::addPoint(const NodalIntegrationPoint& point) {
 
 double NodalStabilization::factor(double pressure) const {
   if (pressure_gain_ == 0.0) return alpha_;
-  return alpha_ + pressure_gain_ * std::min(1.0, pressure / (pressure_scale_ * shear_modulus_));
+  const double rise = (pressure / shear_modulus_ - pressure_onset_) / pressure_scale_;
+  return alpha_ + pressure_gain_ * std::clamp(rise, 0.0, 1.0);
 }
 
 double NodalStabilization::modulus(const MaterialPoint& p) const {

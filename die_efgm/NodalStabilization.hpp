@@ -18,9 +18,11 @@
 // alpha G) would lose the mode at |p| = alpha G / beta. Far below p_cr any alpha holds the mode,
 // and alpha sets how much the stabilization stiffens the answer; near it the mode needs
 // alpha -> beta. Hence the pressure-adaptive factor
-//   alpha(p) = alpha0 + alpha1 min(1, |p| / (s G))
-// (MeshfreeParameters::nodal_stabilization, _pressure_gain, _pressure_scale): alpha0 where the
-// die is lightly loaded, alpha0 + alpha1 where |p| >= s G. alpha0 = 0 (or background cells)
+//   alpha(p) = alpha0 + alpha1 clamp((|p| / G - p_on) / s, 0, 1)
+// (MeshfreeParameters::nodal_stabilization, _pressure_gain, _pressure_onset, _pressure_scale):
+// alpha0 where the die is lightly loaded, where it sets the stiffening of the answer, and
+// alpha0 + alpha1 >= beta from |p| = (p_on + s) G, chosen at or below alpha0's critical pressure
+// alpha0 G / (beta - alpha0). alpha0 = 0 (or background cells)
 // switches the stabilization off.
 //
 // The force advances at the committed stress (force += c(p_n) K_s du), so within an increment
@@ -38,7 +40,7 @@ namespace flexdie {
 
 class NodalStabilization {
  public:
-  // None yet on a body of `dofs` nodal parameters; alpha0, alpha1 and s of the meshfree
+  // None yet on a body of `dofs` nodal parameters; alpha0, alpha1, p_on and s of the meshfree
   // parameters and the law's shear modulus G.
   NodalStabilization(Eigen::Index dofs, const MeshfreeParameters& meshfree, double shear_modulus);
 
@@ -65,7 +67,7 @@ class NodalStabilization {
   void setForce(const Eigen::VectorXd& force) { force_ = force; }
 
  private:
-  double alpha_, pressure_gain_, pressure_scale_, shear_modulus_;
+  double alpha_, pressure_gain_, pressure_onset_, pressure_scale_, shear_modulus_;
   std::vector<Eigen::MatrixXd> gram_;  // per point
   Eigen::VectorXd force_;
 };

@@ -50,6 +50,7 @@ DieParameters readDie(const SceneReader& in, const Node& node) {
     mf.cell_intervals = in.integer(m, "cell_intervals", {1, 4}, mf.cell_intervals);
     mf.nodal_stabilization = in.number(m, "nodal_stabilization", {0, 10}, mf.nodal_stabilization);
     mf.nodal_stabilization_pressure_gain = in.number(m, "nodal_stabilization_pressure_gain", {0, 10}, mf.nodal_stabilization_pressure_gain);
+    mf.nodal_stabilization_pressure_onset = in.number(m, "nodal_stabilization_pressure_onset", {0, 1000}, mf.nodal_stabilization_pressure_onset);
     mf.nodal_stabilization_pressure_scale = in.number(m, "nodal_stabilization_pressure_scale", {0.1, 1000}, mf.nodal_stabilization_pressure_scale);
   }
   if (in.has(node, "perturbation")) {

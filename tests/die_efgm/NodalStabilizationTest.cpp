@@ -1,5 +1,6 @@
 // The sub-cell stabilization of nodal integration (die_efgm/NodalStabilization.hpp). References:
-//  - the pressure-adaptive factor alpha(p) = alpha0 + alpha1 min(1, |p| / (s G)), the modulus
+//  - the pressure-adaptive factor alpha(p) = alpha0 + alpha1 clamp((|p| / G - p_on) / s, 0, 1),
+//    without and with an onset p_on, the modulus
 //    c = alpha(p) (G + |p|) and the critical pressure alpha G / (beta - alpha) against their
 //    closed forms; 1e-14 relative (rounding);
 //  - a linear field gets zero stabilization force (G_s - G_L vanishes for it), axisymmetric,
@@ -24,12 +25,13 @@
 namespace flexdie {
 namespace {
 
-MeshfreeParameters adaptive(double alpha0, double gain, double scale) {
+MeshfreeParameters adaptive(double alpha0, double gain, double scale, double onset = 0.0) {
   MeshfreeParameters mp;
   mp.integration = DieIntegration::StabilizedNodal;
   mp.nodal_stabilization = alpha0;
   mp.nodal_stabilization_pressure_gain = gain;
   mp.nodal_stabilization_pressure_scale = scale;
+  mp.nodal_stabilization_pressure_onset = onset;
   return mp;
 }
 
@@ -70,6 +72,11 @@ TEST(NodalStabilization, FactorModulusAndCriticalPressureHaveTheirClosedForms) {
   MaterialPoint p;
   p.sigma = Eigen::Vector3d(-9.0, -12.0, -9.0).asDiagonal();  // |p| = 10 = 5 G
   EXPECT_DOUBLE_EQ(s.modulus(p), 1.75 * (kShear + 10.0));
+  // With an onset: alpha0 up to |p| = 2 G, alpha0 + alpha1 from 3 G.
+  const NodalStabilization onset(2, adaptive(1.5, 0.5, 1.0, 2.0), kShear);
+  EXPECT_DOUBLE_EQ(onset.factor(1.9 * kShear), 1.5);
+  EXPECT_DOUBLE_EQ(onset.factor(2.5 * kShear), 1.75);
+  EXPECT_DOUBLE_EQ(onset.factor(3.5 * kShear), 2.0);
   // Without the gain the factor is alpha0 at every pressure.
   const NodalStabilization fixed(2, adaptive(1.5, 0.0, 10.0), kShear);
   EXPECT_EQ(fixed.modulus(p), 1.5 * (kShear + 10.0));
