@@ -117,8 +117,8 @@ TEST(NodalStabilization, QuadraticFieldEnergyAtAnInteriorNode) {
   mp.basis = MlsBasis::Quadratic;
   mp.dilation = 2.5;
   const Cloud c(mp, 0.0, false);
-  const double h = 0.5;             // 5 / 10 and 4 / 8
-  const int node = 4 * 11 + 5;      // (r, z) = (2.5, 2.0)
+  const double h = 0.5;         // 5 / 10 and 4 / 8
+  const int node = 4 * 11 + 5;  // (r, z) = (2.5, 2.0)
   const NodalIntegrationPoint& q = c.quadrature.points()[size_t(node)];
   ASSERT_EQ(q.subcells.size(), 8u);
   NodalStabilization s(2 * c.cloud.size(), mp, 1.0);  // c = alpha0 G = 1
