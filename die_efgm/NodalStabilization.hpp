@@ -8,9 +8,10 @@
 // K_s = c sum_s w_s (G_s - G_L)^T (G_s - G_L) per node pair into the tangent, the force c K_s du
 // summed at each commit.
 // The modulus c = alpha (G + |p|), p the point's mean stress. The bound it must meet: under a
-// mean stress -|p| a nodal-spacing mode with sub-cell gradients D u carries the geometric
-// stiffness -beta |p| |D u|^2 of the weak form (UpdatedLagrangianWeakForm, G^T Sigma G; beta = 1
-// for the in-plane term alone, more where the hoop term -|p| u_r^2 / r^2 and a constrained side
+// mean stress -|p| a nodal-spacing mode with sub-cell gradients D u has the geometric stiffness
+// -beta |p| |D u|^2 (beta = 1 for the in-plane term -|p| grad du : grad du of the continuum form
+// on the sub-cell gradients, which the smoothed G^T Sigma G of UpdatedLagrangianWeakForm only
+// partly sees; more where the hoop term -|p| u_r^2 / r^2 and a constrained side
 // add to it, as at the die's corner under the clamp), so the mode's net stiffness per w |D u|^2 is
 //   k = alpha (G + |p|) - beta |p| = alpha G + (alpha - beta) |p|,
 // positive at every pressure only if alpha >= beta; with alpha < beta it vanishes at the critical
@@ -22,8 +23,9 @@
 // (MeshfreeParameters::nodal_stabilization, _pressure_gain, _pressure_onset, _pressure_scale):
 // alpha0 where the die is lightly loaded, where it sets the stiffening of the answer, and
 // alpha0 + alpha1 >= beta from |p| = (p_on + s) G, chosen at or below alpha0's critical pressure
-// alpha0 G / (beta - alpha0). alpha0 = 0 (or background cells)
-// switches the stabilization off.
+// alpha0 G / (beta - alpha0) (beta ~ 2 at the die's corner, inferred from the runs of
+// docs/validation-die.md, not computed). alpha0 = 0 (or background cells) switches the
+// stabilization off.
 //
 // The force advances at the committed stress (force += c(p_n) K_s du), so within an increment
 // it is linear in du and c(p_n) K_s is its exact derivative (no dc/dp term).
