@@ -9,6 +9,7 @@ add_executable(test_die_efgm
   StabilizedNodalQuadratureTest.cpp
   MaterialLawTest.cpp
   MlsShapeFunctionsTest.cpp
+  NodalStabilizationTest.cpp
   RigidRotationTest.cpp
 )
 target_link_libraries(test_die_efgm PRIVATE flexdie::die_efgm flexdie::warnings GTest::gtest_main)
