@@ -58,9 +58,13 @@ DieParameters readDie(const SceneReader& in, const Node& node) {
     mf.volumetric_projection = in.flag(m, "volumetric_projection", mf.volumetric_projection);
     mf.cell_intervals = in.integer(m, "cell_intervals", {1, 4}, mf.cell_intervals);
     mf.nodal_stabilization = in.number(m, "nodal_stabilization", {0, 10}, mf.nodal_stabilization);
-    mf.nodal_stabilization_pressure_gain = in.number(m, "nodal_stabilization_pressure_gain", {0, 10}, mf.nodal_stabilization_pressure_gain);
-    mf.nodal_stabilization_pressure_onset = in.number(m, "nodal_stabilization_pressure_onset", {0, 1000}, mf.nodal_stabilization_pressure_onset);
-    mf.nodal_stabilization_pressure_scale = in.number(m, "nodal_stabilization_pressure_scale", {0.1, 1000}, mf.nodal_stabilization_pressure_scale);
+    mf.nodal_stabilization_pressure_gain = in.number(m, "nodal_stabilization_pressure_gain",
+                                                     {0, 10}, mf.nodal_stabilization_pressure_gain);
+    mf.nodal_stabilization_pressure_onset = in.number(
+        m, "nodal_stabilization_pressure_onset", {0, 1000}, mf.nodal_stabilization_pressure_onset);
+    mf.nodal_stabilization_pressure_scale =
+        in.number(m, "nodal_stabilization_pressure_scale", {0.1, 1000},
+                  mf.nodal_stabilization_pressure_scale);
   }
   if (in.has(node, "perturbation")) {
     const Node p = in.child(node, "perturbation");
