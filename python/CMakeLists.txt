@@ -1,7 +1,7 @@
 # The Python participant client (python/flexdie, docs/protocol.md "A participant in Python"),
 # copied next to the generated coupling_pb2, scene_pb2, participant_pb2 and the bodies' modules
 # so that PYTHONPATH=<build>/python finds them all. Copied rather than linked: Python's byte-code caches then stay out of the source tree.
-set(FLEXDIE_PYTHON_SOURCES __init__.py participant.py)
+set(FLEXDIE_PYTHON_SOURCES __init__.py participant.py state_file.py)
 set(flexdie_python_outputs)
 foreach(file ${FLEXDIE_PYTHON_SOURCES})
   add_custom_command(

@@ -6,6 +6,7 @@ CoSimIO's call set:
     client = Client(endpoint, role, run_id, timeout=0)   # DEALER socket, routing id = role
     output_folder = client.connect(geometry, software)   # Hello -> Welcome (checked)
     request = client.receive()                           # the next coupler message, checked
+    client.checkpoint()                                  # the state file a request asks for
     client.reply(message)                                # the answer to that request
     client.close()                                       # linger, so the last message leaves
 
@@ -23,6 +24,12 @@ The builders (`dense`, `sparse`, `surface`, `geometry`, `condensed`, `step_limit
 participant's main function with the standard command line (`--connect ENDPOINT --scene FILE
 --role ROLE --run-id ID [--timeout S]`), the scene file and the error handling: any
 exception sends Abort with a reason naming the role and the increment, and the process exits 1.
+
+Checkpoint and restart: a participant that gives `connect()` both `save_state() -> bytes` and
+`restore_state(data)` says `saves_state = true` in its Hello; it calls `checkpoint()` after
+committing (or settling) and before condensing `next`, and the client writes the state file
+the request names (flexdie.state_file) and reports it in the answer; a Welcome with
+`restore_file` makes connect() call `restore_state` with that file's bytes.
 
 A participant reads its own body from the scene with `body(scene, role, extension)`, e.g.
 `body(options.scene, options.role, spring_chain_pb2.spring_chain)`.
@@ -53,7 +60,8 @@ except ImportError as _missing:  # pragma: no cover - a set-up error, explained
         f"({_missing}): put the build's python/ folder on PYTHONPATH "
         f"(PYTHONPATH=<build>/python)") from None
 
-from . import PROTOCOL_VERSION  # 6: protocol/Version.hpp, docs/protocol.md
+from . import PROTOCOL_VERSION  # protocol/Version.hpp, docs/protocol.md
+from . import state_file
 
 COUPLER = "coupler"
 POLL_SLICE_MS = 50          # as the C++ client: poll in slices, look at the monitor in between
@@ -385,6 +393,8 @@ class Client:
         self.aborted = None         # the coupler's Abort (a Request), once it came
         self.hello_sent = False
         self._iterates = False
+        self._save_state = self._restore_state = None
+        self._checkpoint = None     # (bytes, digest) of the state file written for _request
         self._request = None        # the request awaiting its answer
         self._expect = {}           # body name -> expected increment (None: any)
         self._connected = False     # the monitor saw the connection
@@ -406,15 +416,23 @@ class Client:
 
     # -- the calls ---------------------------------------------------------------------
 
-    def connect(self, geometry, software="flexdie.participant", iterates=False):
+    def connect(self, geometry, software="flexdie.participant", iterates=False,
+                save_state=None, restore_state=None):
         """Hello (role, run id, software, n = G's columns, geometry) -> Welcome, whose run id
         must equal ours; returns the output folder. Raises CouplerAborted on Abort.
         iterates=False: a Commit that asks for an equilibrium iteration raises an Error that
-        names numerics.equilibrium_iterations (this participant does not iterate)."""
+        names numerics.equilibrium_iterations (this participant does not iterate).
+        save_state() -> bytes and restore_state(data): the participant's whole state, exactly;
+        with both, the Hello says saves_state (checkpoint()), and a Welcome with restore_file
+        (a restart) restores that file's state before the first increment."""
         if self.hello_sent:
             raise Error("connect() was called twice")
+        if (save_state is None) != (restore_state is None):
+            raise Error("connect() takes both save_state and restore_state, or neither")
+        self._save_state, self._restore_state = save_state, restore_state
         hello = coupling_pb2.Hello(role=self.role, run_id=self.run_id, software=software,
-                                   interface_dofs=geometry.g.cols)
+                                   interface_dofs=geometry.g.cols,
+                                   saves_state=save_state is not None)
         hello.geometry.CopyFrom(geometry)
         self._send("hello", hello, check_shape=False)
         self.hello_sent = True
@@ -434,7 +452,31 @@ class Client:
                                 "welcome.output_folder is empty")
         self.output_folder = welcome.output_folder
         self._expect = {"begin_increment": 1, "finish": None}
+        if welcome.restore_file:
+            self._restore(welcome.restore_file)
+            self._expect = {"begin_increment": None, "finish": None}  # k + 1 of the checkpoint
         return self.output_folder
+
+    def checkpoint(self):
+        """Writes the state file the current request asks for (`checkpoint_file` of a Commit,
+        of a last CorrectionIncrement with `next`, of a Settle) from save_state(); call it
+        after committing (or settling) and before condensing `next`. reply() then reports the
+        file in the Committed. Returns (bytes, digest), or None when the request asks for
+        none."""
+        request = self._request
+        if request is None:
+            raise Error("checkpoint() with no request awaiting an answer")
+        path = _checkpoint_file(request)
+        if not path:
+            return None
+        if self._save_state is None:
+            raise Error(f"the coupler asks for the checkpoint file {path}, but this "
+                        f"participant has no checkpoints (connect(save_state=, restore_state=))")
+        try:
+            self._checkpoint = state_file.write(path, self.role, self._save_state())
+        except state_file.StateFileError as exc:
+            raise Error(str(exc)) from None
+        return self._checkpoint
 
     def receive(self, timeout=None):
         """The next coupler message as a Request, checked (sizes, finiteness, ranges, order).
@@ -465,6 +507,7 @@ class Client:
                             "(numerics.equilibrium_iterations), which this participant does "
                             "not take part in; set it to 0")
             self._request = request
+            self._checkpoint = None
         return request
 
     def requests(self):
@@ -506,6 +549,7 @@ class Client:
             ahead = message.committed.HasField("next")
         summary = message.summary if name == "committed" else \
             message.committed.summary if name == "correction" and ahead else None
+        self._report_checkpoint(request, message, name)
         if summary is not None and "time.transport_s" not in summary:
             summary["time.transport_s"] = self.transport_s  # for run.json
         self._send(name, message)
@@ -555,6 +599,32 @@ class Client:
         self.close()
 
     # -- internals ---------------------------------------------------------------------
+
+    def _restore(self, path):
+        if self._restore_state is None:
+            raise Error(f"the coupler restarts from {path}, but this participant has no "
+                        f"checkpoints (connect(save_state=, restore_state=))")
+        try:
+            payload = state_file.read(path, self.role)
+        except state_file.StateFileError as exc:
+            raise Error(str(exc)) from None
+        try:
+            self._restore_state(payload)
+        except Exception as exc:  # the participant's own check of its state
+            raise Error(f"{path}: {exc}") from None
+
+    def _report_checkpoint(self, request, message, name):
+        """The state file written for `request` into the Committed of `message`."""
+        written, self._checkpoint = self._checkpoint, None
+        out = message if name == "committed" else \
+            message.committed if name == "correction" and message.HasField("committed") else None
+        if out is None or not _checkpoint_file(request):
+            return
+        if written is None:
+            raise Error(f"{request.kind.value} at increment {request.increment} asks for the "
+                        f"checkpoint file {_checkpoint_file(request)}: call client.checkpoint() "
+                        f"after committing, before condensing next")
+        out.checkpoint_bytes, out.checkpoint_digest = written
 
     def _close_sockets(self, linger_ms):
         try:
@@ -632,6 +702,15 @@ class Client:
         if name == "welcome":
             return Request(None, env.increment, env.welcome)
         return Request(Kind(name), env.increment, getattr(env, name))
+
+
+def _checkpoint_file(request):
+    """The state file `request` asks for ("": none)."""
+    if request.kind is Kind.COMMIT and not request.equilibrium_iteration or \
+            request.kind is Kind.SETTLE or \
+            request.kind is Kind.CORRECTION_INCREMENT and request.next is not None:
+        return request.message.checkpoint_file
+    return ""
 
 
 def _body_name(message):

@@ -5,7 +5,9 @@ outside, the sheet and the die half-way through writing a checkpoint file, throu
 FLEXDIE_TEST_KILL_DURING_CHECKPOINT), restarts with --restart and compares history.csv (every
 non-timing column) and the profile files with an uninterrupted run: identical bytes. The
 refusals: a checkpoint of another scene file, of another software version, a truncated state
-file (the previous good checkpoint is used).
+file (the previous good checkpoint is used). The same on two spring chains, one of them the Python
+stand-in (tests/fixtures/spring_chain.py on the Python client), killed with SIGKILL from outside
+at a random increment and half-way through writing its checkpoint file.
 Environment (set by CTest): FLEXDIE_BIN, FLEXDIE_SOURCE, PYTHONPATH.
 """
 import csv
@@ -24,17 +26,34 @@ BIN = os.environ["FLEXDIE_BIN"]
 SCENE = os.path.join(os.environ["FLEXDIE_SOURCE"], "tests", "integration", "scenes",
                      "restart_scene_a.textproto")
 COUPLER = os.path.join(BIN, "flexdie-coupler")
-EVERY = 10  # the scene's output.checkpoint_every_increments
+CHAINS = os.path.join(os.path.dirname(SCENE), "restart_chains.textproto")
+EVERY = 10  # the scenes' output.checkpoint_every_increments
 
 
-def run(output, *extra, env=None):
-    return subprocess.run([COUPLER, "--scene", SCENE, "--launch", "--output", output, *extra],
+def run(output, *extra, env=None, scene=SCENE):
+    return subprocess.run([COUPLER, "--scene", scene, "--launch", "--output", output, *extra],
                           capture_output=True, text=True, timeout=240, env=env)
 
 
 def restart(output, scene=SCENE):
     return subprocess.run([COUPLER, "--scene", scene, "--launch", "--restart", output],
                           capture_output=True, text=True, timeout=240)
+
+
+def killed_after(output, rows, kill, scene=SCENE):
+    """Runs the scene and calls kill(process) once history.csv has more than `rows` lines; the
+    coupler's exit status."""
+    p = subprocess.Popen([COUPLER, "--scene", scene, "--launch", "--output", output],
+                         stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    history = os.path.join(output, "history.csv")
+    while p.poll() is None:
+        if os.path.exists(history):
+            with open(history) as f:
+                if sum(1 for _ in f) > rows:
+                    kill(p)
+                    break
+        time.sleep(0.002)
+    return p.wait(timeout=60)
 
 
 def physical_rows(path):
@@ -100,15 +119,7 @@ class Restart(unittest.TestCase):
     def test_coupler_killed_at_a_random_increment(self):
         output = os.path.join(self.tmp, "coupler_kill9")
         stop_at = self.random.randint(3 * EVERY, self.increments - 2 * EVERY)
-        p = subprocess.Popen([COUPLER, "--scene", SCENE, "--launch", "--output", output],
-                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-        history = os.path.join(output, "history.csv")
-        while p.poll() is None:
-            if os.path.exists(history) and sum(1 for _ in open(history)) > stop_at:
-                p.send_signal(signal.SIGKILL)
-                break
-            time.sleep(0.01)
-        p.wait()
+        killed_after(output, stop_at, lambda p: p.send_signal(signal.SIGKILL))
         # The orphaned participants notice the coupler is gone and stop.
         time.sleep(0.5)
         self.restartAndCompare(output)
@@ -145,6 +156,65 @@ class Restart(unittest.TestCase):
         done = restart(output)
         self.assertEqual(done.returncode, 0, done.stderr)
         self.assertIn("restarting from the checkpoint of increment %d" % latest, done.stderr)
+
+
+class PythonParticipantRestart(unittest.TestCase):
+    """restart_chains: 'left' the C++ spring chain, 'right' the Python one."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.mkdtemp(prefix="flexdie_restart_python_")
+        cls.full = os.path.join(cls.tmp, "full")
+        done = run(cls.full, scene=CHAINS)
+        assert done.returncode == 0, done.stderr
+        cls.increments = len(physical_rows(os.path.join(cls.full, "history.csv"))) - 1
+        cls.random = random.Random(int(os.environ.get("FLEXDIE_TEST_SEED", "0")) or None)
+
+    @classmethod
+    def tearDownClass(cls):
+        shutil.rmtree(cls.tmp, ignore_errors=True)
+
+    def restartAndCompare(self, output):
+        done = restart(output, scene=CHAINS)
+        self.assertEqual(done.returncode, 0, done.stderr)
+        self.assertEqual(physical_rows(os.path.join(self.full, "history.csv")),
+                         physical_rows(os.path.join(output, "history.csv")))
+        for name in ("left_final.csv", "right_final.csv"):
+            self.assertTrue(filecmp.cmp(os.path.join(self.full, name), os.path.join(output, name),
+                                        shallow=False), name)
+        return done
+
+    def test_the_python_state_file_is_listed_in_the_manifest(self):
+        # Header "FLXS", int64 version, int64 length + "right" (25 bytes), then the 6 nodes' u.
+        manifest = os.path.join(self.full, "checkpoint", str(self.increments), "manifest")
+        with open(manifest) as f:
+            listed = [line.split() for line in f if line.startswith("file right ")]
+        self.assertEqual(len(listed), 1)
+        self.assertEqual(int(listed[0][2]), 25 + 8 * 6)
+
+    def test_python_participant_killed_while_writing_its_checkpoint(self):
+        k = EVERY * self.random.randint(2, self.increments // EVERY - 2)
+        output = os.path.join(self.tmp, "killed_while_writing")
+        env = dict(os.environ, FLEXDIE_TEST_KILL_DURING_CHECKPOINT="/checkpoint/%d/right.state" % k)
+        done = run(output, env=env, scene=CHAINS)
+        self.assertNotEqual(done.returncode, 0)
+        self.assertIn("killed by signal 9", done.stderr)
+        self.assertTrue(os.path.exists(os.path.join(output, "checkpoint", str(k), "right.state.tmp")))
+        self.assertFalse(os.path.exists(os.path.join(output, "checkpoint", str(k), "manifest")))
+        done = self.restartAndCompare(output)
+        self.assertIn("restarting from the checkpoint of increment %d" % (k - EVERY), done.stderr)
+
+    def test_python_participant_killed_at_a_random_increment(self):
+        output = os.path.join(self.tmp, "python_kill9")
+        stop_at = self.random.randint(2 * EVERY, self.increments - 3 * EVERY)
+
+        def kill_python_participant(_):
+            with open(os.path.join(output, "participants.pid")) as f:
+                pids = dict(line.split() for line in f)
+            os.kill(int(pids["right"]), signal.SIGKILL)
+
+        self.assertNotEqual(killed_after(output, stop_at, kill_python_participant, CHAINS), 0)
+        self.restartAndCompare(output)
 
 
 if __name__ == "__main__":

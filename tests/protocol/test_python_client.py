@@ -25,6 +25,7 @@ import coupling_pb2 as wire
 import sheet_pb2
 import spring_chain_pb2
 from flexdie import participant as fp
+from flexdie import state_file
 from flexdie.participant import Kind
 
 SOURCE = os.environ.get("FLEXDIE_SOURCE",
@@ -433,6 +434,119 @@ class Sequence(ClientTest):
         with self.assertRaises(fp.CouplerLost) as caught:
             client.receive()
         self.assertIn("no message from the coupler within 0.3 s", str(caught.exception))
+
+
+class Checkpoints(ClientTest):
+    """Checkpoint and restart (docs/protocol.md): the state file of flexdie.state_file."""
+
+    def test_the_digest_is_fnv1a_64_as_the_cpp_one(self):
+        # The published FNV-1a 64 test vectors, and a header's digest, asserted for
+        # contentDigest in tests/base/StateFileTest.cpp too.
+        self.assertEqual(state_file.content_digest(b""), "cbf29ce484222325")
+        self.assertEqual(state_file.content_digest(b"a"), "af63dc4c8601ec8c")
+        self.assertEqual(state_file.content_digest(b"foobar"), "85944171f73967e8")
+        self.assertEqual(state_file.content_digest(state_file.header("right")), "8ea3a2bf407c277c")
+
+    def test_a_commit_with_a_checkpoint_file_writes_it_before_the_next_condensation(self):
+        path = []
+        events = []
+
+        def script(c):
+            c.welcome()
+            path.append(os.path.join(c.folder, "checkpoint", "1", "left.state"))
+            increment_one(c, ("interface_increment", interface()),
+                          ("commit", wire.Commit(r_min=1.0, next=begin(), checkpoint_file=path[0])))
+            c.receive()
+            c.send(2, abort=wire.Abort(reason="the test ends here"))
+        coupler, client = self.start(script)
+        client.connect(test_geometry(), save_state=lambda: events.append("save") or b"state",
+                       restore_state=lambda data: None)
+        for request in client.requests():
+            if request.kind is Kind.BEGIN_INCREMENT:
+                client.reply(test_condensed())
+            elif request.kind is Kind.INTERFACE_INCREMENT:
+                client.reply(fp.limits())
+            elif request.kind is Kind.COMMIT:
+                self.assertEqual(client.checkpoint(), (24 + 5, state_file.content_digest(
+                    state_file.header("left") + b"state")))
+                events.append("condense next")
+                client.reply(fp.committed({}, next=test_condensed()))
+        coupler.join()
+        self.assertEqual(events, ["save", "condense next"])
+        self.assertTrue(coupler.received[0].hello.saves_state)
+        with open(path[0], "rb") as f:
+            data = f.read()
+        self.assertEqual(data, state_file.header("left") + b"state")
+        self.assertFalse(os.path.exists(path[0] + ".tmp"))
+        committed = coupler.received[-1].committed
+        self.assertEqual(committed.checkpoint_bytes, len(data))
+        self.assertEqual(committed.checkpoint_digest, state_file.content_digest(data))
+
+    def test_a_participant_without_hooks_says_it_saves_no_state(self):
+        coupler, client = self.connected(lambda c: c.send(finish=wire.Finish(reason="done")))
+        client.receive()
+        coupler.join()
+        self.assertFalse(coupler.received[0].hello.saves_state)
+
+    def test_a_checkpoint_asked_for_and_not_written_is_an_error(self):
+        def script(c):
+            c.welcome()
+            increment_one(c, ("interface_increment", interface()),
+                          ("commit", wire.Commit(r_min=1.0, checkpoint_file=c.folder + "/x")))
+        coupler, client = self.start(script)
+        client.connect(test_geometry(), save_state=bytes, restore_state=lambda data: None)
+        for answer in (test_condensed(), fp.limits()):
+            client.receive()
+            client.reply(answer)
+        client.receive()
+        with self.assertRaises(fp.Error) as caught:
+            client.reply(fp.committed({}))
+        coupler.join()
+        self.assertIn("call client.checkpoint() after committing", str(caught.exception))
+
+    def restarted(self, write):
+        """connect() on a Welcome whose restore_file `write(path)` made; returns what
+        restore_state got, or the Error connect() raised."""
+        restored = []
+
+        def script(c):
+            c.receive()
+            path = os.path.join(c.folder, "left.state")
+            write(path)
+            c.send(welcome=wire.Welcome(run_id="run", output_folder=c.folder,
+                                        restore_file=path))
+            c.send(31, begin_increment=begin())
+        coupler, client = self.start(script)
+        try:
+            client.connect(test_geometry(), save_state=bytes, restore_state=restored.append)
+        except fp.Error as exc:
+            coupler.join()
+            return exc
+        request = client.receive()  # the first increment is the checkpoint's k + 1
+        coupler.join()
+        self.assertEqual((request.kind, request.increment), (Kind.BEGIN_INCREMENT, 31))
+        return restored
+
+    def test_a_restart_restores_the_state_before_the_first_increment(self):
+        self.assertEqual(self.restarted(lambda p: state_file.write(p, "left", b"\x00\x01")),
+                         [b"\x00\x01"])
+
+    def test_a_state_file_of_another_role_is_refused(self):
+        error = self.restarted(lambda p: state_file.write(p, "right", b"state"))
+        self.assertIn("left.state: the state of 'right', expected 'left'", str(error))
+
+    def test_a_truncated_state_file_is_refused(self):
+        def truncated(path):
+            state_file.write(path, "left", b"state")
+            os.truncate(path, 20)  # inside the role's name
+        self.assertIn("left.state: truncated (ends at byte 20, in the header)",
+                      str(self.restarted(truncated)))
+
+    def test_a_file_that_is_no_state_file_is_refused(self):
+        def other(path):
+            with open(path, "wb") as f:
+                f.write(b"node,x,u\n")
+        self.assertIn("left.state: not a flexdie state file", str(self.restarted(other)))
 
 
 class OwnMessages(ClientTest):
