@@ -65,12 +65,15 @@ def physical_rows(path):
     return [[row[i] for i in keep] for row in rows]
 
 
-class Restart(unittest.TestCase):
+class UninterruptedRun(unittest.TestCase):
+    """The tests of one scene against its uninterrupted run, made once in `full`."""
+    scene = SCENE
+
     @classmethod
     def setUpClass(cls):
         cls.tmp = tempfile.mkdtemp(prefix="flexdie_restart_")
         cls.full = os.path.join(cls.tmp, "full")
-        done = run(cls.full)
+        done = run(cls.full, scene=cls.scene)
         assert done.returncode == 0, done.stderr
         cls.increments = len(physical_rows(os.path.join(cls.full, "history.csv"))) - 1
         cls.random = random.Random(int(os.environ.get("FLEXDIE_TEST_SEED", "0")) or None)
@@ -90,7 +93,7 @@ class Restart(unittest.TestCase):
                                         shallow=False), name)
 
     def restartAndCompare(self, output, expect_from=None):
-        done = restart(output)
+        done = restart(output, scene=self.scene)
         self.assertEqual(done.returncode, 0, done.stderr)
         if expect_from is not None:
             self.assertIn("restarting from the checkpoint of increment %d" % expect_from,
@@ -102,11 +105,15 @@ class Restart(unittest.TestCase):
         k = EVERY * self.random.randint(2, self.increments // EVERY - 2)
         output = os.path.join(self.tmp, "killed_" + role)
         env = dict(os.environ, FLEXDIE_TEST_KILL_DURING_CHECKPOINT="/checkpoint/%d/%s.state" % (k, role))
-        self.assertNotEqual(run(output, env=env).returncode, 0)
-        self.assertFalse(os.path.exists(os.path.join(output, "checkpoint", str(k), "manifest")))
+        self.assertNotEqual(run(output, env=env, scene=self.scene).returncode, 0)
+        folder = os.path.join(output, "checkpoint", str(k))
+        self.assertTrue(os.path.exists(os.path.join(folder, role + ".state.tmp")))  # half-written
+        self.assertFalse(os.path.exists(os.path.join(folder, "manifest")))
         done = self.restartAndCompare(output, expect_from=k - EVERY)
         self.assertIn("checkpoint/%d/manifest is missing" % k, done.stderr)
 
+
+class Restart(UninterruptedRun):
     def test_sheet_killed_while_writing_its_checkpoint(self):
         self.killedDuringWrite("sheet")
 
@@ -158,31 +165,10 @@ class Restart(unittest.TestCase):
         self.assertIn("restarting from the checkpoint of increment %d" % latest, done.stderr)
 
 
-class PythonParticipantRestart(unittest.TestCase):
-    """restart_chains: 'left' the C++ spring chain, 'right' the Python one."""
-
-    @classmethod
-    def setUpClass(cls):
-        cls.tmp = tempfile.mkdtemp(prefix="flexdie_restart_python_")
-        cls.full = os.path.join(cls.tmp, "full")
-        done = run(cls.full, scene=CHAINS)
-        assert done.returncode == 0, done.stderr
-        cls.increments = len(physical_rows(os.path.join(cls.full, "history.csv"))) - 1
-        cls.random = random.Random(int(os.environ.get("FLEXDIE_TEST_SEED", "0")) or None)
-
-    @classmethod
-    def tearDownClass(cls):
-        shutil.rmtree(cls.tmp, ignore_errors=True)
-
-    def restartAndCompare(self, output):
-        done = restart(output, scene=CHAINS)
-        self.assertEqual(done.returncode, 0, done.stderr)
-        self.assertEqual(physical_rows(os.path.join(self.full, "history.csv")),
-                         physical_rows(os.path.join(output, "history.csv")))
-        for name in ("left_final.csv", "right_final.csv"):
-            self.assertTrue(filecmp.cmp(os.path.join(self.full, name), os.path.join(output, name),
-                                        shallow=False), name)
-        return done
+class PythonParticipantRestart(UninterruptedRun):
+    """restart_chains: 'left' the C++ spring chain, 'right' the Python one; the profiles
+    compared are left_final.csv and right_final.csv."""
+    scene = CHAINS
 
     def test_the_python_state_file_is_listed_in_the_manifest(self):
         # Header "FLXS", int64 version, int64 length + "right" (25 bytes), then the 6 nodes' u.
@@ -193,16 +179,7 @@ class PythonParticipantRestart(unittest.TestCase):
         self.assertEqual(int(listed[0][2]), 25 + 8 * 6)
 
     def test_python_participant_killed_while_writing_its_checkpoint(self):
-        k = EVERY * self.random.randint(2, self.increments // EVERY - 2)
-        output = os.path.join(self.tmp, "killed_while_writing")
-        env = dict(os.environ, FLEXDIE_TEST_KILL_DURING_CHECKPOINT="/checkpoint/%d/right.state" % k)
-        done = run(output, env=env, scene=CHAINS)
-        self.assertNotEqual(done.returncode, 0)
-        self.assertIn("killed by signal 9", done.stderr)
-        self.assertTrue(os.path.exists(os.path.join(output, "checkpoint", str(k), "right.state.tmp")))
-        self.assertFalse(os.path.exists(os.path.join(output, "checkpoint", str(k), "manifest")))
-        done = self.restartAndCompare(output)
-        self.assertIn("restarting from the checkpoint of increment %d" % (k - EVERY), done.stderr)
+        self.killedDuringWrite("right")
 
     def test_python_participant_killed_at_a_random_increment(self):
         output = os.path.join(self.tmp, "python_kill9")
