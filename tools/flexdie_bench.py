@@ -392,7 +392,7 @@ def overhead(args):
         for run in runs:
             proc = subprocess.run([exe, "--benchmark_format=json", "--benchmark_filter=^BM_%s/" % run],
                                   capture_output=True, text=True,
-                                  env=dict(os.environ, FLEXDIE_BENCH_SCENE=path, OMP_THREAD_LIMIT="1"))
+                                  env=dict(os.environ, FLEXDIE_BENCH_SCENE=path, FLEXDIE_SOURCE=ROOT, OMP_THREAD_LIMIT="1"))
             try:
                 data = json.loads(proc.stdout)
             except ValueError:

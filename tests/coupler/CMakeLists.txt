@@ -2,10 +2,9 @@ add_executable(test_coupler InterfaceSystemTest.cpp LinearTieTest.cpp LocalParti
                             NodeToSegmentContactTest.cpp OutOfBalanceMonitorTest.cpp
                             PenaltyCoulombLawTest.cpp ProcessLauncherTest.cpp
                             RigidToolSurfaceTest.cpp RMinimumControlTest.cpp)
-target_compile_definitions(test_coupler PRIVATE FLEXDIE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(test_coupler PRIVATE flexdie::coupler flexdie::fixtures flexdie::warnings
                                            GTest::gtest_main)
-gtest_discover_tests(test_coupler PROPERTIES LABELS unit)
+gtest_discover_tests(test_coupler PROPERTIES LABELS unit ENVIRONMENT "FLEXDIE_SOURCE=${PROJECT_SOURCE_DIR}")
 
 # The coupling scheme does not see the wire format: no file of coupler/ includes a generated
 # protobuf header or names a wire:: type (flexdie_coupling cannot, it has no protobuf on its

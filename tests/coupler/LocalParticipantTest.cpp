@@ -16,6 +16,7 @@
 #include "protocol/SpringChainBlock.hpp"
 #include "tests/fixtures/SpringChain.hpp"
 #include "tests/fixtures/TemporaryFolder.hpp"
+#include "tests/fixtures/TestTree.hpp"
 
 namespace flexdie {
 namespace {
@@ -23,8 +24,8 @@ namespace {
 namespace fs = std::filesystem;
 
 const SpringChainParameters& left() {
-  static const SpringChainParameters chain = readSpringChainBlock(
-      std::string(FLEXDIE_SOURCE_DIR) + "/cases/spring_chains.textproto", "left");
+  static const SpringChainParameters chain =
+      readSpringChainBlock(flexdie::test::sourceTree() + "/cases/spring_chains.textproto", "left");
   return chain;
 }
 

@@ -19,5 +19,4 @@ if(TARGET benchmark::benchmark)
   add_executable(bench_die_efgm DieBenchmark.cpp)
   target_link_libraries(bench_die_efgm PRIVATE flexdie::die_efgm flexdie::protocol flexdie::warnings benchmark::benchmark
     SuiteSparse::SuiteSparse)
-  target_compile_definitions(bench_die_efgm PRIVATE FLEXDIE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()

@@ -14,6 +14,7 @@
 #include "protocol/DieBlock.hpp"
 #include "protocol/SceneLoader.hpp"
 #include "tests/die_efgm/DieTestScenes.hpp"
+#include "tests/fixtures/TestTree.hpp"
 
 namespace flexdie {
 namespace {
@@ -127,8 +128,10 @@ void WholeIncrement(benchmark::State& state) {
 // K', factorisation, the interface compliance), a plate answer, recover, commit. The coupled
 // run's die takes more per increment (two equilibrium corrections on some; run.json phases).
 struct SceneADie {
-  static constexpr const char* kScene = FLEXDIE_SOURCE_DIR "/cases/al1060_elastic_die.textproto";
-  SceneADie() : die(readDieBlock(kScene, "die"), loadScene(kScene)) {
+  static std::string scene() {
+    return flexdie::test::sourcePath("cases/al1060_elastic_die.textproto");
+  }
+  SceneADie() : die(readDieBlock(scene(), "die"), loadScene(scene())) {
     for (int k = 0; k < 40; ++k) step(0.05);
   }
   void step(double stroke) {

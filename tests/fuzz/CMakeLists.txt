@@ -5,9 +5,8 @@ add_library(flexdie_fuzz_targets STATIC EnvelopeFuzzTarget.cpp SceneFuzzTarget.c
 target_link_libraries(flexdie_fuzz_targets PUBLIC flexdie_protocol)
 
 add_executable(test_fuzz_corpus FuzzCorpusTest.cpp)
-target_compile_definitions(test_fuzz_corpus PRIVATE FLEXDIE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(test_fuzz_corpus PRIVATE flexdie_fuzz_targets GTest::gtest_main)
-gtest_discover_tests(test_fuzz_corpus PROPERTIES LABELS unit)
+gtest_discover_tests(test_fuzz_corpus PROPERTIES LABELS unit ENVIRONMENT "FLEXDIE_SOURCE=${PROJECT_SOURCE_DIR}")
 
 if(FLEXDIE_FUZZ)
   foreach(harness Envelope Scene)

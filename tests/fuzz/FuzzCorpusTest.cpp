@@ -11,6 +11,7 @@
 
 #include "protocol/MessageCheck.hpp"
 #include "protocol/SceneLoader.hpp"
+#include "tests/fixtures/TestTree.hpp"
 #include "tests/fuzz/FuzzTargets.hpp"
 
 using namespace flexdie;
@@ -18,7 +19,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const fs::path kSource = FLEXDIE_SOURCE_DIR;
+fs::path sourceTree() {
+  return flexdie::test::sourceTree();
+}
 
 std::string contents(const fs::path& file) {
   std::ifstream in(file, std::ios::binary);
@@ -45,7 +48,7 @@ void feed(void (*target)(const std::uint8_t*, std::size_t), const std::string& b
 }
 
 TEST(FuzzCorpus, EnvelopeSeedsAreValidAndEveryInputReturns) {
-  const auto seeds = filesUnder({kSource / "tests/fuzz/corpus/envelope"}, "");
+  const auto seeds = filesUnder({sourceTree() / "tests/fuzz/corpus/envelope"}, "");
   ASSERT_GE(seeds.size(), 14u) << "one seed per body type (make_envelope_corpus.py)";
   for (const auto& file : seeds) {
     const std::string bytes = contents(file);
@@ -54,13 +57,13 @@ TEST(FuzzCorpus, EnvelopeSeedsAreValidAndEveryInputReturns) {
     EXPECT_NO_THROW(checkEnvelope(e, "", PeerShape{2, 3, true})) << file;
     feed(fuzzEnvelope, bytes);
   }
-  for (const auto& file : filesUnder({kSource / "tests/fuzz/regressions/envelope"}, ""))
+  for (const auto& file : filesUnder({sourceTree() / "tests/fuzz/regressions/envelope"}, ""))
     EXPECT_NO_THROW(feed(fuzzEnvelope, contents(file))) << file;
 }
 
 TEST(FuzzCorpus, SceneSeedsLoadAndEveryInputReturns) {
   const auto seeds =
-      filesUnder({kSource / "cases", kSource / "tests/integration/scenes"}, ".textproto");
+      filesUnder({sourceTree() / "cases", sourceTree() / "tests/integration/scenes"}, ".textproto");
   ASSERT_GE(seeds.size(), 10u);
   for (const auto& file : seeds) {
     const std::string text = contents(file);
@@ -68,7 +71,7 @@ TEST(FuzzCorpus, SceneSeedsLoadAndEveryInputReturns) {
       EXPECT_NO_THROW(parseScene(text, file.string())) << file;
     feed(fuzzScene, text);
   }
-  for (const auto& file : filesUnder({kSource / "tests/fuzz/regressions/scene"}, ""))
+  for (const auto& file : filesUnder({sourceTree() / "tests/fuzz/regressions/scene"}, ""))
     EXPECT_NO_THROW(feed(fuzzScene, contents(file))) << file;
 }
 

@@ -1,22 +1,18 @@
 # Integration tests: real multi-process runs, each with its own scene file (tests/integration/
 # scenes/), plus the in-process and monolithic comparisons.
 add_executable(test_integration ExactnessTest.cpp EquilibriumIterationTest.cpp)
-target_compile_definitions(test_integration PRIVATE
-  FLEXDIE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FLEXDIE_BINARY_DIR="${PROJECT_BINARY_DIR}")
 target_link_libraries(test_integration PRIVATE flexdie::coupler flexdie::fixtures flexdie::warnings
   GTest::gtest_main)
 add_dependencies(test_integration flexdie-coupler flexdie-spring-chain flexdie_python_proto)
-gtest_discover_tests(test_integration PROPERTIES LABELS integration TIMEOUT 120)
+gtest_discover_tests(test_integration PROPERTIES LABELS integration TIMEOUT 120 ENVIRONMENT "FLEXDIE_SOURCE=${PROJECT_SOURCE_DIR}")
 
 # The same for a coupled forming scene: the real sheet and die classes in one process against
 # their executables.
 add_executable(test_coupled_identity CoupledRunIdentityTest.cpp)
-target_compile_definitions(test_coupled_identity PRIVATE
-  FLEXDIE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FLEXDIE_BINARY_DIR="${PROJECT_BINARY_DIR}")
 target_link_libraries(test_coupled_identity PRIVATE flexdie::coupler flexdie::sheet_fem
   flexdie::die_efgm flexdie::warnings GTest::gtest_main)
 add_dependencies(test_coupled_identity flexdie-coupler flexdie-sheet flexdie-die)
-gtest_discover_tests(test_coupled_identity PROPERTIES LABELS integration TIMEOUT 120)
+gtest_discover_tests(test_coupled_identity PROPERTIES LABELS integration TIMEOUT 120 ENVIRONMENT "FLEXDIE_SOURCE=${PROJECT_SOURCE_DIR}")
 
 # Failure behaviour, the launcher and the coupled runs, driven from Python: label integration
 # for the coarse scenes and stand-ins, slow for the full scenes and the hard cases.
@@ -45,9 +41,7 @@ set_tests_properties(integration.python_example PROPERTIES LABELS integration TI
 # Benchmark (not in CTest): in-process against three processes on a coupled scene.
 if(TARGET benchmark::benchmark)
   add_executable(bench_coupled_run CoupledRunBenchmark.cpp)
-  target_compile_definitions(bench_coupled_run PRIVATE
-    FLEXDIE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FLEXDIE_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  target_link_libraries(bench_coupled_run PRIVATE flexdie::coupler flexdie::sheet_fem
+    target_link_libraries(bench_coupled_run PRIVATE flexdie::coupler flexdie::sheet_fem
     flexdie::die_efgm flexdie::warnings benchmark::benchmark)
   add_dependencies(bench_coupled_run flexdie-coupler flexdie-sheet flexdie-die)
 endif()

@@ -21,14 +21,14 @@
 #include "protocol/SceneLoader.hpp"
 #include "protocol/SheetBlock.hpp"
 #include "sheet_fem/SheetModel.hpp"
+#include "tests/fixtures/TestTree.hpp"
 
 namespace {
 
 std::string scenePath() {
   const char* scene = std::getenv("FLEXDIE_BENCH_SCENE");
   return scene ? scene
-               : std::string(FLEXDIE_SOURCE_DIR) +
-                     "/tests/integration/scenes/coarse_scene_a.textproto";
+               : flexdie::test::sourceTree() + "/tests/integration/scenes/coarse_scene_a.textproto";
 }
 
 std::string scratch(const char* name) {
@@ -68,7 +68,7 @@ void BM_InProcessZmqIpc(benchmark::State& state) {
 }
 
 void BM_ThreeProcesses(benchmark::State& state) {
-  const std::string command = std::string(FLEXDIE_BINARY_DIR) + "/bin/flexdie-coupler --scene " +
+  const std::string command = flexdie::test::buildTree() + "/bin/flexdie-coupler --scene " +
                               scenePath() + " --launch --output " + scratch("processes") +
                               " > /dev/null 2>&1";
   for (auto _ : state)

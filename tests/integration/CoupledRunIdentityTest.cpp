@@ -31,14 +31,16 @@
 #include "protocol/SceneLoader.hpp"
 #include "protocol/SheetBlock.hpp"
 #include "sheet_fem/SheetModel.hpp"
+#include "tests/fixtures/TestTree.hpp"
 
 namespace flexdie {
 namespace {
 
 namespace fs = std::filesystem;
 
-const std::string kScene =
-    std::string(FLEXDIE_SOURCE_DIR) + "/tests/integration/scenes/coarse_scene_a.textproto";
+std::string coarseSceneA() {
+  return flexdie::test::sourcePath("tests/integration/scenes/coarse_scene_a.textproto");
+}
 
 fs::path scratch(const std::string& name) {
   return fs::temp_directory_path() / ("flexdie_identity_" + std::to_string(::getpid())) / name;
@@ -81,8 +83,8 @@ History readHistory(const fs::path& path) {
 // flexdie-coupler --launch on the scene, into `folder`; returns its wall time [s].
 double runThreeProcesses(const fs::path& folder) {
   const auto start = std::chrono::steady_clock::now();
-  const std::string command = std::string(FLEXDIE_BINARY_DIR) + "/bin/flexdie-coupler --scene " +
-                              kScene + " --launch --output " + folder.string() + " > " +
+  const std::string command = flexdie::test::buildTree() + "/bin/flexdie-coupler --scene " +
+                              coarseSceneA() + " --launch --output " + folder.string() + " > " +
                               folder.string() + ".log 2>&1";
   EXPECT_EQ(std::system(command.c_str()), 0) << "see " << folder.string() << ".log";
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -90,9 +92,9 @@ double runThreeProcesses(const fs::path& folder) {
 
 // The in-process run of the scene's sheet and die; returns its wall time [s].
 double runInOneProcess(InProcessTransport transport, const fs::path& folder, long& increments) {
-  const SceneParameters scene = loadScene(kScene);
-  SheetModel sheet(readSheetBlock(kScene, "sheet"), scene);
-  DieModel die(readDieBlock(kScene, "die"), scene);
+  const SceneParameters scene = loadScene(coarseSceneA());
+  SheetModel sheet(readSheetBlock(coarseSceneA(), "sheet"), scene);
+  DieModel die(readDieBlock(coarseSceneA(), "die"), scene);
   const auto start = std::chrono::steady_clock::now();
   increments = runInProcess(scene, {{"sheet", &sheet}, {"die", &die}}, transport, folder.string());
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -264,11 +266,11 @@ struct IdentityRun {
 
 IdentityRun runCoarseSceneA(int equilibrium_iterations, std::optional<long> increments,
                             const std::string& folder) {
-  SceneParameters scene = loadScene(kScene);
+  SceneParameters scene = loadScene(coarseSceneA());
   scene.numerics.equilibrium_iterations = equilibrium_iterations;
   scene.end.increments = increments;
-  SheetModel sheet(readSheetBlock(kScene, "sheet"), scene);
-  DieModel die(readDieBlock(kScene, "die"), scene);
+  SheetModel sheet(readSheetBlock(coarseSceneA(), "sheet"), scene);
+  DieModel die(readDieBlock(coarseSceneA(), "die"), scene);
   MonolithicComparison comparison(sheet, die);
   IdentityRun run;
   run.increments = runInProcess(scene, {{"sheet", &sheet}, {"die", &die}},

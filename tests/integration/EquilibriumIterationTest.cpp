@@ -23,6 +23,7 @@
 #include "tests/fixtures/MonolithicSpringChains.hpp"
 #include "tests/fixtures/SpringChain.hpp"
 #include "tests/fixtures/TemporaryFolder.hpp"
+#include "tests/fixtures/TestTree.hpp"
 
 namespace flexdie {
 namespace {
@@ -96,8 +97,7 @@ struct ScriptedRun {
 // `from` on, the others always converge.
 ScriptedRun runScripted(long from, Script after, const std::string& folder,
                         InProcessTransport transport) {
-  SceneParameters scene =
-      loadScene(std::string(FLEXDIE_SOURCE_DIR) + "/cases/spring_chains.textproto");
+  SceneParameters scene = loadScene(flexdie::test::sourceTree() + "/cases/spring_chains.textproto");
   scene.numerics.equilibrium_iterations = 2;
   ScriptedRun r;
   std::vector<std::pair<std::string, CoupledParticipant*>> participants;
@@ -207,8 +207,7 @@ class ChainThatStopsAt : public SpringChain {
 };
 
 TEST_P(EquilibriumIteration, ANextIncrementThatCannotBeCondensedStopsAfterTheHistoryRow) {
-  SceneParameters scene =
-      loadScene(std::string(FLEXDIE_SOURCE_DIR) + "/cases/spring_chains.textproto");
+  SceneParameters scene = loadScene(flexdie::test::sourceTree() + "/cases/spring_chains.textproto");
   scene.numerics.equilibrium_iterations = 0;
   std::vector<std::unique_ptr<SpringChain>> chains;
   std::vector<std::pair<std::string, CoupledParticipant*>> participants;

@@ -19,13 +19,16 @@
 #include "protocol/SpringChainBlock.hpp"
 #include "tests/fixtures/MonolithicSpringChains.hpp"
 #include "tests/fixtures/TemporaryFolder.hpp"
+#include "tests/fixtures/TestTree.hpp"
 
 using namespace flexdie;
 namespace fs = std::filesystem;
 
 namespace {
 
-const std::string kScene = std::string(FLEXDIE_SOURCE_DIR) + "/cases/spring_chains.textproto";
+std::string springChainScene() {
+  return flexdie::test::sourcePath("cases/spring_chains.textproto");
+}
 
 Eigen::VectorXd readDisplacements(const std::string& path) {
   std::ifstream in(path);
@@ -66,7 +69,7 @@ std::vector<SpringChainParameters> chainsOf(const SceneParameters& scene) {
 }
 
 struct Reference {
-  SceneParameters scene = loadScene(kScene);
+  SceneParameters scene = loadScene(springChainScene());
   MonolithicSpringChains monolithic{scene, chainsOf(scene)};
   Reference() { monolithic.run(); }
 };
@@ -123,8 +126,8 @@ TEST(Exactness, InProcessZmqIpcEqualsMonolithic) {
 TEST(Exactness, ThreeProcessesWithAPythonParticipantEqualMonolithic) {
   const auto& ref = reference();
   const fs::path out = test::temporaryFolder("flexdie_exact_processes");
-  const std::string command = std::string(FLEXDIE_BINARY_DIR) + "/bin/flexdie-coupler --scene " +
-                              kScene + " --launch --output " + out.string();
+  const std::string command = flexdie::test::buildTree() + "/bin/flexdie-coupler --scene " +
+                              springChainScene() + " --launch --output " + out.string();
   ASSERT_EQ(std::system(command.c_str()), 0) << command;
   for (const auto& chain : ref.monolithic.chains()) {
     const Eigen::VectorXd u = readDisplacements(out / (chain->parameters().role + "_final.csv"));

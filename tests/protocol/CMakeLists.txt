@@ -1,8 +1,7 @@
 add_executable(test_protocol ChannelTest.cpp MessageSizeLimitTest.cpp ParticipantClientTest.cpp
                              RemoteParticipantTest.cpp SceneLoaderTest.cpp)
-target_compile_definitions(test_protocol PRIVATE FLEXDIE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(test_protocol PRIVATE flexdie::protocol flexdie::warnings GTest::gtest_main)
-gtest_discover_tests(test_protocol PROPERTIES LABELS unit)
+gtest_discover_tests(test_protocol PROPERTIES LABELS unit ENVIRONMENT "FLEXDIE_SOURCE=${PROJECT_SOURCE_DIR}")
 
 # The Python participant client (python/flexdie) against a fake coupler.
 add_test(NAME protocol.python_client

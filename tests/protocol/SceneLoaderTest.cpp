@@ -17,6 +17,7 @@
 #include "protocol/SpringChainBlock.hpp"
 #include "sheet.pb.h"
 #include "spring_chain.pb.h"
+#include "tests/fixtures/TestTree.hpp"
 
 using namespace flexdie;
 
@@ -48,14 +49,16 @@ loading { control: STROKE trial_increment: 0.1 }
 end { increments: 3 }
 )";
 
-const std::string kSceneA = std::string(FLEXDIE_SOURCE_DIR) + "/cases/al1060_elastic_die.textproto";
+std::string sceneA() {
+  return flexdie::test::sourcePath("cases/al1060_elastic_die.textproto");
+}
 
 // Every scene file of the tree loads in the coupler, and each participant's body in its reader.
 TEST(SceneLoader, EverySceneFileOfTheTreeParses) {
   int files = 0, bodies = 0;
   for (const char* folder : {"/cases", "/tests/integration/scenes", "/examples"})
     for (const auto& entry :
-         std::filesystem::recursive_directory_iterator(std::string(FLEXDIE_SOURCE_DIR) + folder)) {
+         std::filesystem::recursive_directory_iterator(flexdie::test::sourceTree() + folder)) {
       if (entry.path().extension() != ".textproto" ||
           entry.path().filename() == "mistyped_field.textproto")  // its error is the test
         continue;
@@ -85,13 +88,13 @@ TEST(SceneLoader, EverySceneFileOfTheTreeParses) {
 
 // Reference: the numbers of docs/architecture.md, "Scenes", scene A and B.
 TEST(SceneLoader, SceneAHoldsTheNumbersOfScenesMd) {
-  const SceneParameters a = loadScene(kSceneA);
+  const SceneParameters a = loadScene(sceneA());
   ASSERT_EQ(a.participants.size(), 2u);
   EXPECT_EQ(a.participants[0].role, "sheet");
   EXPECT_EQ(a.participants[1].role, "die");
   EXPECT_TRUE(a.participants[0].command.empty());  // the default, {bin}/flexdie-sheet
-  const SheetParameters sheet = readSheetBlock(kSceneA, "sheet");
-  const DieParameters die = readDieBlock(kSceneA, "die");
+  const SheetParameters sheet = readSheetBlock(sceneA(), "sheet");
+  const DieParameters die = readDieBlock(sceneA(), "die");
   const auto* mr = std::get_if<MooneyRivlinMaterial>(&die.material);
   ASSERT_NE(mr, nullptr);
   EXPECT_EQ(sheet.elements, 33);
@@ -116,8 +119,7 @@ TEST(SceneLoader, SceneAHoldsTheNumbersOfScenesMd) {
   EXPECT_DOUBLE_EQ(*a.end.bulge_height, 30.0);
   EXPECT_EQ(die.tangent_reuse, 8);              // the scene's choice (docs/validation-coupled.md)
   EXPECT_EQ(DieParameters{}.tangent_reuse, 0);  // the paper's scheme is the default
-  const std::string scene_b =
-      std::string(FLEXDIE_SOURCE_DIR) + "/cases/ss321_polyurethane.textproto";
+  const std::string scene_b = flexdie::test::sourceTree() + "/cases/ss321_polyurethane.textproto";
   const SceneParameters b = loadScene(scene_b);
   const DieParameters b_die = readDieBlock(scene_b, "die");
   const SheetParameters b_sheet = readSheetBlock(scene_b, "sheet");
@@ -225,7 +227,7 @@ TEST(SceneLoader, OutOfRangeValueIsRejectedAtItsLine) {
 }
 
 TEST(SceneLoader, TangentReuseOutsideItsRangeIsRejected) {
-  std::string text = fileText(kSceneA);
+  std::string text = fileText(sceneA());
   text.replace(text.find("tangent_reuse: 8"), 16, "tangent_reuse: 11");
   const std::string e = errorOf([&] { parseDieBlock(text, "scene.textproto", "die"); });
   EXPECT_NE(e.find("die.tangent_reuse = 11 lies outside [0, 10]"), std::string::npos) << e;
@@ -318,7 +320,7 @@ TEST(SceneLoader, RolesAreRequiredWellFormedAndUnique) {
 
 // The sheet's faces are interface surfaces when a contact pair names them by its own role.
 TEST(SceneLoader, TheSheetsFacesFollowTheContactPairsOfItsRole) {
-  std::string text = fileText(kSceneA);
+  std::string text = fileText(sceneA());
   const SheetParameters as_sheet = parseSheetBlock(text, "a.textproto", "sheet");
   EXPECT_TRUE(as_sheet.bottom_face_contact);
   for (std::string::size_type at = 0; (at = text.find("\"sheet", at)) != std::string::npos;)
