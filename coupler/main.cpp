@@ -1,6 +1,6 @@
 // flexdie-coupler: parses options and wires the objects; the work is in Coupler.
 //   flexdie-coupler --scene FILE [--launch] [--endpoint ENDPOINT] [--output DIR] [--run-id ID]
-//                   [--progress] [--handshake-timeout SECONDS] [--restart DIR]
+//                   [--progress] [--handshake-timeout SECONDS] [--restart [DIR]]
 #include <unistd.h>
 
 #include <chrono>
@@ -40,7 +40,7 @@ namespace {
 const char* const kSynopsis =
     "usage: flexdie-coupler --scene FILE [--launch] [--endpoint ENDPOINT] [--output DIR]\n"
     "                       [--run-id ID] [--progress] [--handshake-timeout SECONDS]\n"
-    "                       [--restart DIR]";
+    "                       [--restart [DIR]]";
 const char* const kOptions =
     "  --scene FILE                 the scene (text format of flexdie.scene.Scene,\n"
     "                               proto/scene.proto)\n"
@@ -56,8 +56,9 @@ const char* const kOptions =
     "  --progress                   a live progress line on stderr\n"
     "  --handshake-timeout SECONDS  longest wait for all participants to connect (default: the\n"
     "                               scene's numerics.handshake_timeout_s, 30)\n"
-    "  --restart DIR                go on from the last good checkpoint of the run whose output\n"
-    "                               folder is DIR (DIR/checkpoint/<k>); the output goes to DIR\n"
+    "  --restart [DIR]              go on from the last good checkpoint of the run whose output\n"
+    "                               folder is DIR (DIR/checkpoint/<k>); the output goes to DIR;\n"
+    "                               without DIR: the run's own folder (--output or the scene's)\n"
     "  -h, --help                   print this text and exit\n"
     "In a participant's command, {bin} is this program's folder, {scene} the scene file's\n"
     "folder and {python} /usr/bin/python3; no command: {bin}/flexdie-ROLE.";
@@ -72,6 +73,9 @@ std::optional<std::map<std::string, std::string>> parseOptions(int argc, char** 
     if (key == "--help" || key == "-h") return std::nullopt;
     if (key == "--launch" || key == "--progress") {
       options[key.substr(2)] = "true";
+    } else if (key == "--restart" &&
+               (i + 1 >= argc || std::string(argv[i + 1]).rfind("--", 0) == 0)) {
+      options["restart"] = "";  // the run's own output folder (--output or the scene's)
     } else if (key == "--scene" || key == "--endpoint" || key == "--output" || key == "--run-id" ||
                key == "--handshake-timeout" || key == "--restart") {
       if (i + 1 >= argc) throw UserError(key + " needs a value" + kHint);
@@ -174,10 +178,10 @@ int main(int argc, char** argv) {
     const auto& options = *parsed;
     const SceneParameters scene = loadScene(options.at("scene"));
     const std::string folder =
-        fs::absolute(options.count("restart")
+        fs::absolute(options.count("restart") && !options.at("restart").empty()
                          ? options.at("restart")
                          : (options.count("output") ? options.at("output") : scene.output.folder));
-    if (options.count("restart") && options.count("output") &&
+    if (options.count("restart") && !options.at("restart").empty() && options.count("output") &&
         fs::absolute(options.at("output")) != fs::absolute(options.at("restart")))
       throw UserError("--restart DIR writes into DIR: leave out --output" + kHint);
     fs::create_directories(folder);

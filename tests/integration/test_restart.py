@@ -35,8 +35,10 @@ def run(output, *extra, env=None, scene=SCENE):
                           capture_output=True, text=True, timeout=240, env=env)
 
 
-def restart(output, scene=SCENE):
-    return subprocess.run([COUPLER, "--scene", scene, "--launch", "--restart", output],
+def restart(output, scene=SCENE, bare=False):
+    """--restart DIR; bare: --output DIR --restart (no folder: the run's own)."""
+    where = ["--output", output, "--restart"] if bare else ["--restart", output]
+    return subprocess.run([COUPLER, "--scene", scene, "--launch"] + where,
                           capture_output=True, text=True, timeout=240)
 
 
@@ -92,8 +94,8 @@ class UninterruptedRun(unittest.TestCase):
             self.assertTrue(filecmp.cmp(os.path.join(self.full, name), os.path.join(output, name),
                                         shallow=False), name)
 
-    def restartAndCompare(self, output, expect_from=None):
-        done = restart(output, scene=self.scene)
+    def restartAndCompare(self, output, expect_from=None, bare=False):
+        done = restart(output, scene=self.scene, bare=bare)
         self.assertEqual(done.returncode, 0, done.stderr)
         if expect_from is not None:
             self.assertIn("restarting from the checkpoint of increment %d" % expect_from,
@@ -130,6 +132,12 @@ class Restart(UninterruptedRun):
         # The orphaned participants notice the coupler is gone and stop.
         time.sleep(0.5)
         self.restartAndCompare(output)
+
+    def test_restart_without_a_folder_goes_on_in_the_run_folder(self):
+        output = os.path.join(self.tmp, "bare_restart")
+        killed_after(output, 3 * EVERY + 1, lambda p: p.send_signal(signal.SIGKILL))
+        time.sleep(0.5)
+        self.restartAndCompare(output, bare=True)
 
     def test_refusals(self):
         output = os.path.join(self.tmp, "refused")
