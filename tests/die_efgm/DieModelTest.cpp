@@ -19,6 +19,7 @@
 #include <sstream>
 
 #include "base/Error.hpp"
+#include "base/StateArchive.hpp"
 #include "die_efgm/DieModel.hpp"
 #include "tests/die_efgm/DieTestScenes.hpp"
 #include "tests/fixtures/TemporaryFolder.hpp"
@@ -448,6 +449,45 @@ TEST(DieModel, OutputTakesEachNodesStressFromAPointOfItsOwnCell) {
   }
   EXPECT_EQ(lines, 13 * 11);
   EXPECT_GT(largest, 0.01);  // the plate has loaded the die: the check compares real stresses
+}
+
+}  // namespace
+}  // namespace flexdie
+
+namespace flexdie {
+namespace {
+
+// Checkpoint round trip (docs/protocol.md, "Checkpoint and restart"): a die restored from the
+// state of another, built from the same scene, writes the same bytes and then computes the same
+// increments to the last bit (exact equality: restart must be bitwise). Scene A's die with
+// tangent reuse, so that the restored die reuses the saved tangent rather than a new one.
+TEST(DieModel, RestoredStateContinuesBitwise) {
+  test::DieScene scene = sceneA();
+  scene.die.tangent_reuse = 4;
+  DieModel original = test::dieModel(scene);
+  advance(original, 10, 0.1);
+  StateWriter saved("die");
+  original.saveState(saved);
+
+  DieModel restored = test::dieModel(scene);
+  StateReader reader(saved.bytes(), "die", "test state");
+  restored.restoreState(reader);
+  StateWriter again("die");
+  restored.saveState(again);
+  EXPECT_EQ(again.bytes(), saved.bytes());
+
+  for (int k = 11; k <= 16; ++k) {
+    IncrementLoad load;
+    load.increment = k;
+    load.stroke_increment = 0.1;
+    const CondensedSystem a = original.condense(load), b = restored.condense(load);
+    ASSERT_EQ((a.S - b.S).cwiseAbs().maxCoeff(), 0.0) << "increment " << k;
+    ASSERT_EQ((a.g - b.g).cwiseAbs().maxCoeff(), 0.0) << "increment " << k;
+    const Eigen::VectorXd dx = plateAnswer(a, 1e3);
+    original.recover(dx);
+    restored.recover(dx);
+    EXPECT_EQ(original.commit(0.5), restored.commit(0.5)) << "increment " << k;
+  }
 }
 
 }  // namespace

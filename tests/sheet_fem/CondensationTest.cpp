@@ -7,6 +7,7 @@
 
 #include "SheetTestDriver.hpp"
 #include "base/Error.hpp"
+#include "base/StateArchive.hpp"
 
 namespace flexdie {
 namespace {
@@ -169,6 +170,46 @@ TEST(SheetCondensation, ContactForcesEnterTheResidualNormOnly) {
   EXPECT_NEAR(touched.currentSummary().at("residual_norm"), 1.0, 1e-14);
   EXPECT_EQ(plain.currentSummary().at("residual_norm"), 0.0);
   EXPECT_THROW(touched.setContactForces(Eigen::VectorXd::Zero(3)), UserError);
+}
+
+}  // namespace
+}  // namespace flexdie
+
+namespace flexdie {
+namespace {
+
+// Checkpoint round trip (docs/protocol.md, "Checkpoint and restart"): a sheet restored from the
+// state of another, built from the same scene, in a plastic state, writes the same bytes and then
+// computes the same increments to the last bit (exact equality: restart must be bitwise).
+TEST(SheetCondensation, RestoredStateContinuesBitwise) {
+  const test::SheetScene scene = contactScene(FollowerPressureControl::Pressure);
+  SheetModel original = test::sheetModel(scene);
+  IncrementLoad trial;
+  trial.pressure_increment = 0.02;
+  advanceAlone(original, trial, 30);
+  ASSERT_GT(original.body().plasticPointCount(), 0);
+  StateWriter saved("sheet");
+  original.saveState(saved);
+
+  SheetModel restored = test::sheetModel(scene);
+  StateReader reader(saved.bytes(), "sheet", "test state");
+  restored.restoreState(reader);
+  StateWriter again("sheet");
+  restored.saveState(again);
+  EXPECT_EQ(again.bytes(), saved.bytes());
+  ASSERT_EQ(restored.committedIncrements(), original.committedIncrements());
+
+  for (int k = 0; k < 5; ++k) {
+    IncrementLoad load = trial;
+    load.increment = original.committedIncrements() + 1;
+    const CondensedSystem a = original.condense(load), b = restored.condense(load);
+    ASSERT_EQ((a.S - b.S).cwiseAbs().maxCoeff(), 0.0) << "increment " << load.increment;
+    ASSERT_EQ((a.g - b.g).cwiseAbs().maxCoeff(), 0.0) << "increment " << load.increment;
+    const Eigen::VectorXd dx = a.S.fullPivLu().solve(a.g);
+    original.recover(dx);
+    restored.recover(dx);
+    EXPECT_EQ(original.commit(0.5), restored.commit(0.5)) << "increment " << load.increment;
+  }
 }
 
 }  // namespace
