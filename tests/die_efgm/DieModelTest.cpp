@@ -19,9 +19,9 @@
 #include <sstream>
 
 #include "base/Error.hpp"
-#include "base/StateArchive.hpp"
 #include "die_efgm/DieModel.hpp"
 #include "tests/die_efgm/DieTestScenes.hpp"
+#include "tests/fixtures/StateRoundTrip.hpp"
 #include "tests/fixtures/TemporaryFolder.hpp"
 
 namespace flexdie {
@@ -466,15 +466,9 @@ TEST(DieModel, RestoredStateContinuesBitwise) {
   scene.die.tangent_reuse = 4;
   DieModel original = test::dieModel(scene);
   advance(original, 10, 0.1);
-  StateWriter saved("die");
-  original.saveState(saved);
-
   DieModel restored = test::dieModel(scene);
-  StateReader reader(saved.bytes(), "die", "test state");
-  restored.restoreState(reader);
-  StateWriter again("die");
-  restored.saveState(again);
-  EXPECT_EQ(again.bytes(), saved.bytes());
+  const auto [saved, again] = test::restoreFrom(original, restored, "die");
+  EXPECT_EQ(again, saved);
 
   for (int k = 11; k <= 16; ++k) {
     IncrementLoad load;

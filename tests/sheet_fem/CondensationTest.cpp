@@ -7,7 +7,7 @@
 
 #include "SheetTestDriver.hpp"
 #include "base/Error.hpp"
-#include "base/StateArchive.hpp"
+#include "tests/fixtures/StateRoundTrip.hpp"
 
 namespace flexdie {
 namespace {
@@ -188,15 +188,9 @@ TEST(SheetCondensation, RestoredStateContinuesBitwise) {
   trial.pressure_increment = 0.02;
   advanceAlone(original, trial, 30);
   ASSERT_GT(original.body().plasticPointCount(), 0);
-  StateWriter saved("sheet");
-  original.saveState(saved);
-
   SheetModel restored = test::sheetModel(scene);
-  StateReader reader(saved.bytes(), "sheet", "test state");
-  restored.restoreState(reader);
-  StateWriter again("sheet");
-  restored.saveState(again);
-  EXPECT_EQ(again.bytes(), saved.bytes());
+  const auto [saved, again] = test::restoreFrom(original, restored, "sheet");
+  EXPECT_EQ(again, saved);
   ASSERT_EQ(restored.committedIncrements(), original.committedIncrements());
 
   for (int k = 0; k < 5; ++k) {
