@@ -112,17 +112,25 @@ Solved solvePatch(EfgSolidBody& body, const LinearField& field) {
   const std::vector<bool> free = freeNodes(body);
   Solved s;
   s.exact.resize(body.dofCount());
-  std::vector<int> F, P;
+  std::vector<int> free_dofs, prescribed_dofs;
   for (int node = 0; node < body.cloud().size(); ++node) {
     s.exact.segment<2>(2 * node) = field.at(body.cloud().position(node));
-    for (int c = 0; c < 2; ++c) (free[size_t(node)] ? F : P).push_back(2 * node + c);
+    for (int c = 0; c < 2; ++c)
+      (free[size_t(node)] ? free_dofs : prescribed_dofs).push_back(2 * node + c);
     s.free_nodes += free[size_t(node)] ? 1 : 0;
   }
+  const Eigen::VectorXi F =
+      Eigen::Map<const Eigen::VectorXi>(free_dofs.data(), Eigen::Index(free_dofs.size()));
+  const Eigen::VectorXi P = Eigen::Map<const Eigen::VectorXi>(prescribed_dofs.data(),
+                                                              Eigen::Index(prescribed_dofs.size()));
   const Eigen::MatrixXd K(body.assembleTangent(0));
   const Eigen::MatrixXd KFF = K(F, F), KFP = K(F, P);
   const Eigen::VectorXd uF = KFF.partialPivLu().solve(-KFP * s.exact(P));
-  const Eigen::VectorXd singular = Eigen::BDCSVD<Eigen::MatrixXd>(KFF).singularValues();
-  s.condition = singular(0) / singular(singular.size() - 1);
+  // The 2-norm condition from the eigenvalues of KFF^T KFF (the squared singular values).
+  const Eigen::VectorXd squared =
+      Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(KFF.transpose() * KFF, Eigen::EigenvaluesOnly)
+          .eigenvalues();
+  s.condition = std::sqrt(squared(squared.size() - 1) / squared(0));
   s.u = s.exact;
   s.u(F) = uF;
   s.error = (uF - s.exact(F)).norm() / s.exact.norm();

@@ -107,9 +107,10 @@ TEST(ParticipantAdmission, RefusesAnUnknownRoleAndAnotherRunIdWithAnAbort) {
               0u);
     const wire::Envelope abort = participant_end->receive(5.0);
     EXPECT_EQ(abort.abort().reason().rfind(refusal, 0), 0u) << abort.abort().reason();
-    if (refusal.rfind("run id", 0) == 0)
+    if (refusal.rfind("run id", 0) == 0) {
       EXPECT_EQ(abort.abort().reason().find("remote_test"), std::string::npos)
           << "the refusal does not tell the coupler's run id";
+    }
     EXPECT_FALSE(admission.complete());
     EXPECT_EQ(admission.missingRoles(), std::vector<std::string>{"sheet"});
   }
@@ -137,7 +138,7 @@ TEST(RemoteParticipant, OrdersArriveAsPostedAndAnswersComeBackExactly) {
   EXPECT_EQ(got.next->residual_step_fraction, 0.5);
 
   wire::Envelope committed;
-  CommittedAnswer answer{{{"h", 1.0 / 3.0}, {"time.commit_s", 0.01}}, condensed(2)};
+  CommittedAnswer answer{{{"h", 1.0 / 3.0}, {"time.commit_s", 0.01}}, condensed(2), {}};
   toWire(answer, *committed.mutable_committed());
   send(*a.participant, committed, 7);
   const CommittedAnswer back = a.link->collectCommitted();
@@ -186,7 +187,8 @@ TEST(RemoteParticipant, AWrongFieldNamesRoleIncrementAndField) {
 // the iteration diverged (a Settle follows then).
 TEST(RemoteParticipant, TheLastCorrectionCarriesTheCommittedAskedFor) {
   Admitted a = admitSheet();
-  const CorrectionIncrement last{Eigen::VectorXd::Zero(2), {}, true, IncrementLoad{7, 1, 0, 0, 1}};
+  const CorrectionIncrement last{
+      Eigen::VectorXd::Zero(2), {}, true, IncrementLoad{7, 1, 0, 0, 1}, {}};
   a.link->postCorrection(6, last);
   EXPECT_TRUE(a.participant->receive(5.0).correction_increment().has_next());
   wire::Envelope residual_only;
