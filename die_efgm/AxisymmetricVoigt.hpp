@@ -6,6 +6,8 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
 
 namespace flexdie::voigt {
 
@@ -43,10 +45,17 @@ inline Eigen::Matrix4d stressCorrection(const Eigen::Matrix3d& s) {
   });
 }
 
-// Largest |eigenvalue| of a symmetric 3x3 tensor.
+// Largest |eigenvalue| of a symmetric 3x3 tensor. The die's tensors have zero r-theta and
+// z-theta parts: then |t_tt| or, of the in-plane block, |m| + sqrt(((t_rr - t_zz)/2)^2 + t_rz^2)
+// with m = (t_rr + t_zz)/2.
 inline double largestPrincipal(const Eigen::Matrix3d& t) {
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(t, Eigen::EigenvaluesOnly);
-  return eigen.eigenvalues().cwiseAbs().maxCoeff();
+  if (t(0, 2) != 0.0 || t(1, 2) != 0.0 || t(2, 0) != 0.0 || t(2, 1) != 0.0) {
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(t, Eigen::EigenvaluesOnly);
+    return eigen.eigenvalues().cwiseAbs().maxCoeff();
+  }
+  const double m = 0.5 * (t(0, 0) + t(1, 1)), h = 0.5 * (t(0, 0) - t(1, 1));
+  const double in_plane = std::abs(m) + std::hypot(h, 0.5 * (t(0, 1) + t(1, 0)));
+  return std::max(in_plane, std::abs(t(2, 2)));
 }
 
 }  // namespace flexdie::voigt

@@ -148,12 +148,10 @@ void EfgSolidBody::assembleCells(size_t begin, size_t end, double* values, long 
 }
 
 Eigen::VectorXd EfgSolidBody::internalForce() const {
-  Eigen::VectorXd f = Eigen::VectorXd::Zero(dofCount());
-  for (const ProjectionCell& cell : cells_) {
-    const Eigen::VectorXd fcell = weak_form_.cellForce(cell, points_);
-    for (size_t a = 0; a < cell.dofs.size(); ++a) f(cell.dofs[a]) += fcell(Eigen::Index(a));
-  }
-  return f + stabilization_.force();
+  Eigen::VectorXd f = stabilization_.force();
+  UpdatedLagrangianWeakForm::Workspace work;
+  for (const ProjectionCell& cell : cells_) weak_form_.addCellForce(cell, points_, work, f);
+  return f;
 }
 
 Eigen::VectorXd EfgSolidBody::sideTraction(DomainSide side, const Eigen::Vector2d& traction) const {
@@ -183,8 +181,9 @@ Eigen::SparseMatrix<double> EfgSolidBody::displacementMap(
 StrainIncrementMeasure EfgSolidBody::measureIncrement(const Eigen::VectorXd& du,
                                                       bool cell_mean) const {
   StrainIncrementMeasure measure;
+  UpdatedLagrangianWeakForm::Workspace work;
   for (const ProjectionCell& cell : cells_)
-    weak_form_.advanceCell(cell, points_, du, nullptr, cell_mean, measure);
+    weak_form_.advanceCell(cell, points_, du, nullptr, cell_mean, work, measure);
   return measure;
 }
 
@@ -193,8 +192,9 @@ void EfgSolidBody::commitIncrement(const Eigen::VectorXd& du, long increment) {
   FLEXDIE_ASSERT(du.size() == dofCount(), "nodal increment of the wrong size");
   StrainIncrementMeasure measure;
   std::vector<UpdatedLagrangianWeakForm::AdvancedPoint> updated(points_.size());
+  UpdatedLagrangianWeakForm::Workspace work;
   for (const ProjectionCell& cell : cells_)
-    weak_form_.advanceCell(cell, points_, du, &updated, false, measure);
+    weak_form_.advanceCell(cell, points_, du, &updated, false, work, measure);
   for (size_t q = 0; q < updated.size(); ++q) {
     if (!(updated[q].F.determinant() > 0) || !updated[q].sigma.allFinite())
       throw NumericalBreakdown("die: " + materialPointName(int(q), points_[q]) +

@@ -53,22 +53,19 @@ void NodalStabilization::addTangent(int index, const MaterialPoint& point,
     for (Eigen::Index a = 0; a < gram.rows(); ++a) both(local[a], local[b]) += c * gram(a, b);
 }
 
+// Per point, f = c K_s^T dU over its nodes (dU: n x 2, the point's du per component), as a lazy
+// product: each entry a dot product with K_s's contiguous column, no packing.
 void NodalStabilization::advance(const Eigen::VectorXd& du,
                                  const std::vector<MaterialPoint>& points) {
   for (size_t q = 0; q < gram_.size() && alpha_ > 0; ++q) {
-    const ShapeValues& shape = points[q].shape;
-    const Eigen::Index n = Eigen::Index(shape.nodes.size());
-    Eigen::MatrixX2d dU(n, 2);  // columns u_r, u_z over the point's nodes
-    for (Eigen::Index a = 0; a < n; ++a) dU.row(a) = du.segment<2>(2 * shape.nodes[a]).transpose();
-    // A matrix-vector product per component (Eigen's general product with 2 rows spent most of
-    // its time packing).
-    const Eigen::MatrixXd& gram = gram_[q];
-    Eigen::MatrixX2d f(n, 2);
-    f.col(0).noalias() = gram.transpose() * dU.col(0);
-    f.col(1).noalias() = gram.transpose() * dU.col(1);
+    const std::vector<int>& nodes = points[q].shape.nodes;
+    const Eigen::Index n = Eigen::Index(nodes.size());
+    du_.resize(n, 2);
+    for (Eigen::Index b = 0; b < n; ++b) du_.row(b) = du.segment<2>(2 * nodes[size_t(b)]);
+    f_.noalias() = gram_[q].transpose().lazyProduct(du_);
     const double c = modulus(points[q]);
     for (Eigen::Index a = 0; a < n; ++a)
-      force_.segment<2>(2 * shape.nodes[a]) += c * f.row(a).transpose();
+      force_.segment<2>(2 * nodes[size_t(a)]) += c * f_.row(a).transpose();
   }
 }
 

@@ -72,6 +72,7 @@ class NodalStabilization {
   double alpha_, pressure_gain_, pressure_onset_, pressure_scale_, shear_modulus_;
   std::vector<Eigen::MatrixXd> gram_;  // per point
   Eigen::VectorXd force_;
+  Eigen::MatrixX2d du_, f_;  // advance(): a point's du and force over its nodes
 };
 
 }  // namespace flexdie

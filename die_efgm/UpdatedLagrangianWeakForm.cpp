@@ -134,27 +134,43 @@ void UpdatedLagrangianWeakForm::addNodePairParts(const Eigen::MatrixXd& both,
     }
 }
 
-// f = sum_q Bbar^T s dv = sum_q [B^T s + (bbar - b) tr(s)/3] dv, bbar the cell mean of b.
-Eigen::VectorXd UpdatedLagrangianWeakForm::cellForce(
-    const ProjectionCell& cell, const std::vector<MaterialPoint>& points) const {
-  PointKinematics k;
-  Eigen::MatrixXd B;
-  const int nd = int(cell.dofs.size());
-  Eigen::VectorXd fcell = Eigen::VectorXd::Zero(nd), bbar = Eigen::VectorXd::Zero(nd);
+// f = sum_q Bbar^T s dv = sum_q [B^T s + (bbar - b) tr(s)/3] dv, bbar the cell mean of b. Per
+// node a of the point, B^T s is (g_r s_rr + g_z s_rz + Phi s_tt / r, g_z s_zz + g_r s_rz) and b
+// is (g_r + Phi / r, g_z), g the current gradient of Phi_a (strainOperator's rows).
+void UpdatedLagrangianWeakForm::addCellForce(const ProjectionCell& cell,
+                                             const std::vector<MaterialPoint>& points,
+                                             Workspace& work, Eigen::VectorXd& f) const {
+  if (work.k.empty()) work.k.resize(1);
+  PointKinematics& k = work.k.front();
+  const Eigen::Index nd = Eigen::Index(cell.dofs.size());
+  work.fcell.setZero(nd);
+  if (volumetric_projection_) work.bbar.setZero(nd);
   double volume = 0, pressure_volume = 0;
   for (int q = 0; q < int(cell.points.size()); ++q) {
     const MaterialPoint& p = points[cell.points[q]];
     kinematics(p, k);
-    strainOperator(cell, q, p, k, B);
-    const Eigen::VectorXd b = (B.row(0) + B.row(1) + B.row(2)).transpose();
-    fcell += k.volume * (B.transpose() * voigt::fromTensor(p.sigma));
-    if (volumetric_projection_) fcell -= k.volume * p.sigma.trace() / 3.0 * b;
-    bbar += k.volume * b;
+    const Eigen::Matrix3d& s = p.sigma;
+    const double mean = s.trace() / 3.0;
+    const double hoop = axisymmetric() ? 1.0 / k.radius : 0.0;
+    for (size_t a = 0; a < p.shape.nodes.size(); ++a) {
+      const Eigen::Index c = 2 * cell.local[size_t(q)][a];
+      const double gr = k.grad(0, Eigen::Index(a)), gz = k.grad(1, Eigen::Index(a));
+      const double t = p.shape.phi(Eigen::Index(a)) * hoop;
+      double fr = gr * s(0, 0) + gz * s(0, 1) + t * s(2, 2), fz = gz * s(1, 1) + gr * s(0, 1);
+      if (volumetric_projection_) {
+        fr -= mean * (gr + t);
+        fz -= mean * gz;
+        work.bbar(c) += k.volume * (gr + t);
+        work.bbar(c + 1) += k.volume * gz;
+      }
+      work.fcell(c) += k.volume * fr;
+      work.fcell(c + 1) += k.volume * fz;
+    }
     volume += k.volume;
-    pressure_volume += k.volume * p.sigma.trace() / 3.0;
+    pressure_volume += k.volume * mean;
   }
-  if (volumetric_projection_) fcell += bbar * (pressure_volume / volume);
-  return fcell;
+  if (volumetric_projection_) work.fcell += work.bbar * (pressure_volume / volume);
+  for (Eigen::Index i = 0; i < nd; ++i) f(cell.dofs[size_t(i)]) += work.fcell(i);
 }
 
 // Per point of the cell: dF = sum du_I (x) grad_X Phi_I (+ du_r / R in hoop), the midpoint
@@ -164,10 +180,15 @@ void UpdatedLagrangianWeakForm::advanceCell(const ProjectionCell& cell,
                                             const std::vector<MaterialPoint>& points,
                                             const Eigen::VectorXd& du,
                                             std::vector<AdvancedPoint>* out, bool cell_mean,
+                                            Workspace& work,
                                             StrainIncrementMeasure& measure) const {
   const int nq = int(cell.points.size());
-  std::vector<Eigen::Matrix3d> Fnew(nq), deps(nq), dspin(nq);
-  std::vector<double> vq(nq);
+  work.Fnew.resize(size_t(nq));
+  work.deps.resize(size_t(nq));
+  work.dspin.resize(size_t(nq));
+  work.vq.resize(size_t(nq));
+  std::vector<Eigen::Matrix3d>&Fnew = work.Fnew, &deps = work.deps, &dspin = work.dspin;
+  std::vector<double>& vq = work.vq;
   double theta_volume = 0, mid_volume = 0, new_volume = 0, reference = 0;
   for (int q = 0; q < nq; ++q) {
     const MaterialPoint& p = points[cell.points[q]];

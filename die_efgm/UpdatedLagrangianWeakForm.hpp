@@ -52,6 +52,9 @@ class UpdatedLagrangianWeakForm {
   struct Workspace {
     std::vector<PointKinematics> k;
     Eigen::MatrixXd B, Bstack, CB;
+    std::vector<Eigen::Matrix3d> Fnew, deps, dspin;  // advanceCell, per point of the cell
+    std::vector<double> vq;
+    Eigen::VectorXd fcell, bbar;  // addCellForce, over cell.dofs
   };
   // The cell's tangent at the committed state over cell.dofs, in three parts: the material
   // Bbar^T C Bbar dv into Kcell, and per node pair the in-plane geometric part grad^T sigma grad dv
@@ -63,9 +66,9 @@ class UpdatedLagrangianWeakForm {
   // Kcell += both on u_r and u_z, + hoop on u_r.
   static void addNodePairParts(const Eigen::MatrixXd& both, const Eigen::MatrixXd& hoop,
                                Eigen::MatrixXd& Kcell);
-  // f_int of the cell over cell.dofs at the committed state.
-  Eigen::VectorXd cellForce(const ProjectionCell& cell,
-                            const std::vector<MaterialPoint>& points) const;
+  // f += f_int of the cell at the committed state (its entries at cell.dofs).
+  void addCellForce(const ProjectionCell& cell, const std::vector<MaterialPoint>& points,
+                    Workspace& work, Eigen::VectorXd& f) const;
 
   // A point's state after an increment.
   struct AdvancedPoint {
@@ -77,7 +80,7 @@ class UpdatedLagrangianWeakForm {
   // (cell_mean) of the cell's volume mean.
   void advanceCell(const ProjectionCell& cell, const std::vector<MaterialPoint>& points,
                    const Eigen::VectorXd& du, std::vector<AdvancedPoint>* out, bool cell_mean,
-                   StrainIncrementMeasure& measure) const;
+                   Workspace& work, StrainIncrementMeasure& measure) const;
 
  private:
   void kinematics(const MaterialPoint& point, PointKinematics& k) const;
