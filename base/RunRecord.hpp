@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -19,6 +20,14 @@ struct ProcessRecord {
   std::uint64_t bytes_received = 0;
 };
 
+// A run that went on from a checkpoint: its folder, its increment k and, for a branch, the
+// settings that differ from the checkpoint's scene (path -> "old -> new").
+struct RestartRecord {
+  std::string from;
+  long increment = 0;
+  std::map<std::string, std::string> changed;
+};
+
 struct RunRecord {
   std::string scene;
   std::string scene_file;  // its text is echoed into the record
@@ -32,6 +41,7 @@ struct RunRecord {
   std::vector<ProcessRecord> processes;            // the coupler first
   std::map<std::string, double> final_summary;
   std::vector<std::string> warnings;  // e.g. a participant whose residual_norm ran away
+  std::optional<RestartRecord> restart;
 };
 
 }  // namespace flexdie

@@ -13,8 +13,10 @@ namespace {
 constexpr const char* kManifestHeader = "flexdie checkpoint 1";
 }
 
-CheckpointStore::CheckpointStore(std::string output_folder, std::string scene_digest)
-    : root_(std::move(output_folder) + "/checkpoint"), scene_digest_(std::move(scene_digest)) {}
+CheckpointStore::CheckpointStore(std::string output_folder, std::string scene_text)
+    : root_(std::move(output_folder) + "/checkpoint"),
+      scene_text_(std::move(scene_text)),
+      scene_digest_(contentDigest(scene_text_)) {}
 
 std::string CheckpointStore::folderOf(long increment) const {
   return root_ + "/" + std::to_string(increment);
@@ -26,6 +28,7 @@ std::string CheckpointStore::fileOf(long increment, const std::string& name) con
 
 void CheckpointStore::complete(long increment,
                                const std::map<std::string, StateFileInfo>& files) const {
+  writeStateFile(folderOf(increment) + "/scene.textproto", scene_text_);
   std::ostringstream m;
   m << kManifestHeader << "\nscene_digest " << scene_digest_ << "\nsoftware " << kSoftwareVersion
     << "\nprotocol " << kProtocolVersion << "\nincrement " << increment << '\n';
@@ -48,7 +51,8 @@ std::vector<long> CheckpointStore::increments() const {
   return found;
 }
 
-std::string CheckpointStore::check(const std::string& folder, CheckpointManifest& out) const {
+std::string CheckpointStore::check(const std::string& folder, CheckpointScene scene,
+                                   CheckpointManifest& out) const {
   const std::string manifest = folder + "/manifest";
   if (!std::filesystem::exists(manifest)) return manifest + " is missing (a torn checkpoint)";
   std::istringstream in(readStateFile(manifest));
@@ -66,9 +70,11 @@ std::string CheckpointStore::check(const std::string& folder, CheckpointManifest
       in >> fields[key];
     }
   }
-  if (fields["scene_digest"] != scene_digest_)
+  if (scene == CheckpointScene::Same && fields["scene_digest"] != scene_digest_)
     return manifest + " is of another scene file (digest " + fields["scene_digest"] +
-           ", this scene's " + scene_digest_ + ")";
+           ", this scene's " + scene_digest_ +
+           "; to go on with changed numerical settings, branch into a new folder: --restart " +
+           std::filesystem::path(root_).parent_path().string() + " --output NEW_FOLDER)";
   if (fields["software"] != kSoftwareVersion ||
       fields["protocol"] != std::to_string(kProtocolVersion))
     return manifest + " is of flexdie " + fields["software"] + " (protocol " + fields["protocol"] +
@@ -87,13 +93,26 @@ std::string CheckpointStore::check(const std::string& folder, CheckpointManifest
     if (contentDigest(readStateFile(file)) != info.digest)
       return file + " does not match its digest";
   }
+  if (scene == CheckpointScene::Any &&
+      (!std::filesystem::exists(out.sceneFile()) ||
+       contentDigest(readStateFile(out.sceneFile())) != fields["scene_digest"]))
+    return out.sceneFile() + " (the scene a branch is compared with) is missing or not the " +
+           "manifest's scene";
   return {};
 }
 
-CheckpointManifest CheckpointStore::latest(std::vector<std::string>& skipped) const {
+CheckpointManifest CheckpointStore::at(long increment, CheckpointScene scene) const {
+  CheckpointManifest m;
+  if (const std::string why = check(folderOf(increment), scene, m); !why.empty())
+    throw UserError("cannot restart from " + folderOf(increment) + ": " + why);
+  return m;
+}
+
+CheckpointManifest CheckpointStore::latest(std::vector<std::string>& skipped,
+                                           CheckpointScene scene) const {
   for (long k : increments()) {
     CheckpointManifest m;
-    const std::string why = check(folderOf(k), m);
+    const std::string why = check(folderOf(k), scene, m);
     if (why.empty()) return m;
     skipped.push_back(why);
   }

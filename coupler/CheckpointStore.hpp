@@ -1,9 +1,9 @@
 // A run's checkpoints on disk (docs/protocol.md, "Checkpoint and restart"):
 // <output>/checkpoint/<k>/ holds one state file per participant and the coupler's
-// (<name>.state), then the manifest, written last and atomically: a checkpoint without a
-// manifest is torn and never used. The manifest names the scene file's digest, the software and
-// protocol versions, k, and each file's size and digest. The last two complete checkpoints are
-// kept.
+// (<name>.state), the scene file's text (scene.textproto, what a branch is compared with), then
+// the manifest, written last and atomically: a checkpoint without a manifest is torn and never
+// used. The manifest names the scene file's digest, the software and protocol versions, k, and
+// each file's size and digest. The last two complete checkpoints are kept.
 #pragma once
 
 #include <map>
@@ -20,12 +20,18 @@ struct CheckpointManifest {
   std::map<std::string, StateFileInfo> files;  // by name: "coupler" and each role
 
   std::string fileOf(const std::string& name) const { return folder + "/" + name + ".state"; }
+  std::string sceneFile() const { return folder + "/scene.textproto"; }
 };
+
+// Which checkpoints latest() takes: of this scene file only (a restart), or of any scene whose
+// text the checkpoint keeps (a branch, which compares the scenes itself: protocol/SceneBranch).
+enum class CheckpointScene { Same, Any };
 
 class CheckpointStore {
  public:
-  // `scene_digest`: contentDigest of the scene file's bytes.
-  CheckpointStore(std::string output_folder, std::string scene_digest);
+  // `scene_text`: the scene file's bytes (its digest goes into each manifest, the text into each
+  // checkpoint folder).
+  CheckpointStore(std::string output_folder, std::string scene_text);
 
   std::string folderOf(long increment) const;
   std::string fileOf(long increment, const std::string& name) const;
@@ -34,14 +40,19 @@ class CheckpointStore {
   void complete(long increment, const std::map<std::string, StateFileInfo>& files) const;
   // The newest checkpoint whose manifest is whole, of this scene and version, and whose files
   // are whole; why each newer one was skipped into `skipped`. UserError listing them when none.
-  CheckpointManifest latest(std::vector<std::string>& skipped) const;
+  CheckpointManifest latest(std::vector<std::string>& skipped,
+                            CheckpointScene scene = CheckpointScene::Same) const;
+  // The checkpoint of `increment`; UserError saying why when it is not usable.
+  CheckpointManifest at(long increment, CheckpointScene scene = CheckpointScene::Same) const;
 
  private:
   // "" when `folder`'s manifest and files are good, else why not; the manifest into `out`.
-  std::string check(const std::string& folder, CheckpointManifest& out) const;
+  std::string check(const std::string& folder, CheckpointScene scene,
+                    CheckpointManifest& out) const;
   std::vector<long> increments() const;  // of the checkpoint folders, newest first
 
   std::string root_;  // <output>/checkpoint
+  std::string scene_text_;
   std::string scene_digest_;
 };
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
+#include <sstream>
 
 #include "base/Error.hpp"
 #include "base/ResidualForceCorrection.hpp"
@@ -23,6 +24,13 @@ double since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
 }
 
+std::string shortest(double v) {
+  std::ostringstream out;
+  out.precision(12);
+  out << v;
+  return out.str();
+}
+
 std::vector<Target> targetsOf(const SceneParameters& scene) {
   std::vector<Target> targets;
   for (double h : scene.reported_heights) targets.push_back({"h", h, heightTag(h), false});
@@ -39,7 +47,7 @@ Coupler::Coupler(SceneParameters scene, CouplerOptions options)
       statistics_(scene_.participants.size()),
       progress_(options_.progress, scene_.name),
       control_(targetsOf(scene_)),
-      checkpoints_(options_.output_folder, options_.scene_digest) {
+      checkpoints_(options_.output_folder, options_.scene_text) {
   if (!scene_.contacts.empty()) contact_ = std::make_unique<NodeToSegmentContact>(scene_);
   std::filesystem::create_directories(options_.output_folder);
   std::vector<std::string> roles;
@@ -50,8 +58,13 @@ Coupler::Coupler(SceneParameters scene, CouplerOptions options)
     restoreState(state);
     state.finish();
   }
-  history_ = std::make_unique<HistoryWriter>(options_.output_folder + "/history.csv", roles,
-                                             options_.restart ? increment_ : -1);
+  const std::string history = "/history.csv";
+  const std::string& resume_from =
+      options_.restart_run_folder.empty() ? options_.output_folder : options_.restart_run_folder;
+  history_ =
+      std::make_unique<HistoryWriter>(options_.output_folder + history, roles,
+                                      options_.restart ? increment_ : -1, resume_from + history);
+  if (options_.restart && resume_from != options_.output_folder) copyReachedOutputs();
   paraview_ = std::make_unique<ParaViewCollection>(options_.output_folder, scene_.name);
 }
 
@@ -544,6 +557,9 @@ RunRecord Coupler::record(bool completed, const std::string& end_reason) const {
   r.completed = completed;
   r.final_summary = merged_;
   r.warnings = out_of_balance_.warnings();
+  if (options_.restart)
+    r.restart = RestartRecord{options_.restart->folder, options_.restart->increment,
+                              options_.restart_changes};
   statistics_.fill(r, peers_);
   return r;
 }
@@ -579,7 +595,13 @@ void Coupler::saveState(StateWriter& out) const {
   out.put(merged_);
   out.put(interface_mismatch_);
   out.putInt(static_cast<std::int64_t>(control_.targets().size()));
-  for (const Target& t : control_.targets()) out.putBool(t.reached);
+  for (const Target& t : control_.targets()) {
+    out.put(t.quantity);
+    out.put(t.value);
+    out.put(t.tag);
+    out.putBool(t.ends);
+    out.putBool(t.reached);
+  }
   out.putBool(contact_ != nullptr);
   if (contact_) contact_->saveState(out);
   out.putBool(interface_forces_ != nullptr);
@@ -597,14 +619,22 @@ void Coupler::restoreState(StateReader& in) {
   last_r_min_ = in.get();
   failed_iterations_ = int(in.getInt());
   iterate_from_ = in.getInt();
-  ended_ = in.getBool();
+  const bool ended = in.getBool();
   merged_ = in.getMap();
   interface_mismatch_ = in.getMap();
-  in.check(in.getInt() == static_cast<std::int64_t>(control_.targets().size()),
-           "another scene's reported values");
-  std::vector<bool> reached;
-  for (std::size_t t = 0; t < control_.targets().size(); ++t) reached.push_back(in.getBool());
-  control_.setReached(reached);
+  std::vector<Target> saved(static_cast<std::size_t>(in.getInt()));
+  for (Target& t : saved) {
+    t.quantity = in.getString();
+    t.value = in.get();
+    t.tag = in.getString();
+    t.ends = in.getBool();
+    t.reached = in.getBool();
+  }
+  restoreTargets(saved);
+  if (ended_ && !ended)
+    throw UserError("cannot branch: end.increments = " + std::to_string(*scene_.end.increments) +
+                    " is not beyond the checkpoint's increment " + std::to_string(increment_) +
+                    ": a branch may move the end only beyond its checkpoint");
   in.check(in.getBool() == (contact_ != nullptr), "another scene's contact");
   if (contact_) contact_->restoreState(in);
   if (!in.getBool()) return;
@@ -616,6 +646,51 @@ void Coupler::restoreState(StateReader& in) {
     forces.contact_forces.push_back(in.getVector());
   }
   interface_forces_->restore(std::move(forces));
+}
+
+// A target of this scene that the checkpoint's scene has too keeps its state; another (a branch
+// moved it) must lie beyond the checkpoint. The run had ended when an end condition is reached.
+void Coupler::restoreTargets(const std::vector<Target>& saved) {
+  std::vector<bool> reached;
+  for (const Target& t : control_.targets()) {
+    const auto same = std::find_if(saved.begin(), saved.end(), [&](const Target& s) {
+      return s.quantity == t.quantity && s.value == t.value && s.tag == t.tag && s.ends == t.ends;
+    });
+    if (same != saved.end()) {
+      reached.push_back(same->reached);
+      continue;
+    }
+    const auto current = merged_.find(t.quantity);
+    const std::string field =
+        !t.ends ? "report.bulge_heights" : (t.quantity == "h" ? "end.bulge_height" : "end.stroke");
+    if (current != merged_.end() && current->second >= t.value)
+      throw UserError("cannot branch: " + field + " = " + shortest(t.value) +
+                      " lies at or below the checkpoint's " + t.quantity + " = " +
+                      shortest(current->second) + " (increment " + std::to_string(increment_) +
+                      "): a branch may move reported values and the end only beyond its "
+                      "checkpoint");
+    reached.push_back(false);
+  }
+  control_.setReached(reached);
+  ended_ = scene_.end.increments && increment_ >= *scene_.end.increments;
+  for (const Target& t : control_.targets()) ended_ = ended_ || (t.ends && t.reached);
+}
+
+void Coupler::copyReachedOutputs() const {
+  namespace fs = std::filesystem;
+  std::vector<std::string> endings;
+  for (const Target& t : control_.targets())
+    if (t.reached && !t.tag.empty())
+      for (const char* type : {".csv", ".vtp"}) endings.push_back("_" + t.tag + type);
+  std::error_code error;
+  for (const auto& entry : fs::directory_iterator(options_.restart_run_folder, error)) {
+    const std::string name = entry.path().filename().string();
+    for (const std::string& ending : endings)
+      if (name.size() > ending.size() &&
+          name.compare(name.size() - ending.size(), ending.size(), ending) == 0)
+        fs::copy_file(entry.path(), fs::path(options_.output_folder) / name,
+                      fs::copy_options::overwrite_existing);
+  }
 }
 
 }  // namespace flexdie

@@ -44,10 +44,15 @@ struct CouplerOptions {
   std::string endpoint;       // for the record
   bool progress = false;      // live progress line on stderr
   std::map<std::string, std::string> command_line;
-  std::string scene_digest;  // contentDigest of the scene file (checkpoint manifests)
+  std::string scene_text;  // the scene file's bytes (each checkpoint keeps them)
   // A restart (docs/protocol.md, "Checkpoint and restart"): the checkpoint to go on from; the
-  // participants restore their files of it before the first increment.
+  // participants restore their files of it before the first increment. When it is another run's
+  // (restart_run_folder is not output_folder), a branch: history.csv starts with that run's first
+  // k rows and the outputs of the reported values it had reached are copied; its files are only
+  // read. `restart_changes`: the branch's changed settings, path -> "old -> new" (run.json).
   std::optional<CheckpointManifest> restart;
+  std::string restart_run_folder;
+  std::map<std::string, std::string> restart_changes;
 };
 
 class Coupler {
@@ -165,6 +170,13 @@ class Coupler {
   void writeCheckpoint(const std::vector<CommittedAnswer>& committed);
   void saveState(StateWriter& out) const;
   void restoreState(StateReader& in);
+  // A restart: which of this scene's targets the checkpoint had reached (a branch may have moved
+  // the unreached ones), whether the run had ended; UserError for a moved target the checkpoint
+  // is already past.
+  void restoreTargets(const std::vector<Target>& saved);
+  // A branch: the outputs of the reported values the checkpoint had reached, copied from the
+  // checkpoint's run folder.
+  void copyReachedOutputs() const;
 
   SceneParameters scene_;
   CouplerOptions options_;

@@ -43,9 +43,11 @@ std::string keptRows(const std::string& path, long rows) {
 }  // namespace
 
 HistoryWriter::HistoryWriter(const std::string& path, const std::vector<std::string>& roles,
-                             long resume_rows)
+                             long resume_rows, const std::string& resume_from)
     : path_(path) {
-  const std::string kept = resume_rows >= 0 ? keptRows(path, resume_rows) : std::string();
+  const std::string kept = resume_rows >= 0
+                               ? keptRows(resume_from.empty() ? path : resume_from, resume_rows)
+                               : std::string();
   file_.open(path, std::ios::trunc);
   if (!file_) throw UserError("cannot write '" + path + "': check the output folder's permissions");
   for (const auto& role : roles) columns_.push_back("residual_norm." + role);

@@ -14,10 +14,11 @@ namespace flexdie {
 
 class HistoryWriter {
  public:
-  // `resume_rows` >= 0 (a restart): the file keeps its header and first resume_rows rows (those
-  // of the checkpoint's increments) and the run appends to it; < 0: a new file.
+  // `resume_rows` >= 0 (a restart): the file starts with the header and first resume_rows rows
+  // (those of the checkpoint's increments) of `resume_from` (default: `path` itself; a branch:
+  // the checkpoint's run's history.csv, only read) and the run appends to it; < 0: a new file.
   HistoryWriter(const std::string& path, const std::vector<std::string>& roles,
-                long resume_rows = -1);
+                long resume_rows = -1, const std::string& resume_from = "");
   void write(long increment, const std::map<std::string, double>& summary, double r_min,
              const std::string& limit);
 

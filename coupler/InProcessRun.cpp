@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "base/Error.hpp"
+#include "base/StateFile.hpp"
 #include "base/Version.hpp"
 #include "coupler/Coupler.hpp"
 #include "coupler/LocalParticipant.hpp"
@@ -28,6 +29,8 @@ CouplerOptions optionsOf(const SceneParameters& scene, const std::string& output
   options.run_id = scene.name;
   options.output_folder = output_folder;
   options.endpoint = endpoint;
+  if (std::filesystem::exists(scene.source_file))
+    options.scene_text = readStateFile(scene.source_file);  // kept in its checkpoints
   return options;
 }
 

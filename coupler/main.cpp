@@ -3,6 +3,7 @@
 //                   [--progress] [--handshake-timeout SECONDS] [--restart [DIR]]
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <cstdlib>
@@ -24,6 +25,7 @@
 #include "protocol/PrintableText.hpp"
 #include "protocol/RunRecordWriter.hpp"
 #include "protocol/RunToken.hpp"
+#include "protocol/SceneBranch.hpp"
 #include "protocol/SceneLoader.hpp"
 #include "protocol/ZmqChannel.hpp"
 
@@ -57,8 +59,12 @@ const char* const kOptions =
     "  --handshake-timeout SECONDS  longest wait for all participants to connect (default: the\n"
     "                               scene's numerics.handshake_timeout_s, 30)\n"
     "  --restart [DIR]              go on from the last good checkpoint of the run whose output\n"
-    "                               folder is DIR (DIR/checkpoint/<k>); the output goes to DIR;\n"
-    "                               without DIR: the run's own folder (--output or the scene's)\n"
+    "                               folder is DIR, or from the checkpoint DIR/checkpoint/<k>;\n"
+    "                               the output goes to DIR; without DIR: the run's own folder\n"
+    "                               (--output or the scene's). With --output NEW (an empty or\n"
+    "                               new folder): a branch into NEW, whose scene may change the\n"
+    "                               checkpoint's numerical settings (numerics, step limits,\n"
+    "                               end, reports, output); DIR's files are only read\n"
     "  -h, --help                   print this text and exit\n"
     "In a participant's command, {bin} is this program's folder, {scene} the scene file's\n"
     "folder and {python} /usr/bin/python3; no command: {bin}/flexdie-ROLE.";
@@ -86,6 +92,47 @@ std::optional<std::map<std::string, std::string>> parseOptions(int argc, char** 
   }
   if (!options.count("scene")) throw UserError("--scene is required" + kHint);
   return options;
+}
+
+// Where a run's output goes and, with --restart, whose checkpoint it goes on from: --restart DIR
+// names a run's output folder or one of its checkpoints (DIR/checkpoint/<k>, holding a
+// manifest); without DIR, the run's own folder. The output is --output, else that run's folder,
+// else the scene's output.folder. A restart into another folder than the checkpoint's run is a
+// branch.
+struct RestartSource {
+  std::string output;             // absolute
+  std::string run;                // the checkpoint's run folder (absolute); with --restart only
+  std::optional<long> increment;  // DIR named a checkpoint
+  bool branch = false;
+};
+
+RestartSource restartSource(const std::map<std::string, std::string>& options,
+                            const SceneParameters& scene) {
+  auto absolute = [](const std::string& path) {
+    return fs::weakly_canonical(fs::absolute(path)).string();
+  };
+  RestartSource source;
+  const bool restart = options.count("restart") > 0;
+  const std::string dir = restart ? options.at("restart") : "";
+  if (!dir.empty()) {
+    source.run = absolute(dir);
+    if (fs::exists(fs::path(dir) / "manifest")) {
+      const fs::path checkpoint = source.run;
+      const std::string k = checkpoint.filename().string();
+      if (checkpoint.parent_path().filename() != "checkpoint" || k.empty() ||
+          !std::all_of(k.begin(), k.end(), ::isdigit))
+        throw UserError("--restart " + dir + ": a checkpoint folder is RUN/checkpoint/<k>" + kHint);
+      source.increment = std::stol(k);
+      source.run = checkpoint.parent_path().parent_path().string();
+    }
+  }
+  if (options.count("output"))
+    source.output = absolute(options.at("output"));
+  else
+    source.output = dir.empty() ? absolute(scene.output.folder) : source.run;
+  if (restart && dir.empty()) source.run = source.output;
+  source.branch = restart && source.run != source.output;
+  return source;
 }
 
 std::string substitute(std::string text, const std::string& bin, const std::string& scene_folder) {
@@ -177,13 +224,14 @@ int main(int argc, char** argv) {
     }
     const auto& options = *parsed;
     const SceneParameters scene = loadScene(options.at("scene"));
-    const std::string folder =
-        fs::absolute(options.count("restart") && !options.at("restart").empty()
-                         ? options.at("restart")
-                         : (options.count("output") ? options.at("output") : scene.output.folder));
-    if (options.count("restart") && !options.at("restart").empty() && options.count("output") &&
-        fs::absolute(options.at("output")) != fs::absolute(options.at("restart")))
-      throw UserError("--restart DIR writes into DIR: leave out --output" + kHint);
+    const RestartSource source = restartSource(options, scene);
+    const std::string folder = source.output;
+    if (source.branch && fs::exists(folder) && !fs::is_empty(folder))
+      throw UserError("a branch (--restart " + source.run + " --output " + folder +
+                      ") writes into a new folder, and " + folder +
+                      " is not empty: give an empty or new folder (a run goes on in its own "
+                      "folder with --restart " +
+                      folder + ")" + kHint);
     fs::create_directories(folder);
     run_folder = folder;
     if (scene.output.plots) report_folder = folder;
@@ -196,18 +244,34 @@ int main(int argc, char** argv) {
 
     hub = std::make_unique<ZmqRouterHub>(options.count("endpoint") ? options.at("endpoint")
                                                                    : defaultEndpoint(folder));
-    CouplerOptions coupler_options{options.count("run-id") ? options.at("run-id") : drawRunToken(),
-                                   folder, hub->endpoint(), options.count("progress") > 0, options};
-    coupler_options.scene_digest = contentDigest(readStateFile(options.at("scene")));
+    CouplerOptions coupler_options;
+    coupler_options.run_id = options.count("run-id") ? options.at("run-id") : drawRunToken();
+    coupler_options.output_folder = folder;
+    coupler_options.endpoint = hub->endpoint();
+    coupler_options.progress = options.count("progress") > 0;
+    coupler_options.command_line = options;
+    coupler_options.scene_text = readStateFile(options.at("scene"));
     std::map<std::string, std::string> restore_files;
     if (options.count("restart")) {
       std::vector<std::string> skipped;
+      const CheckpointStore store(source.run, coupler_options.scene_text);
+      const CheckpointScene which = source.branch ? CheckpointScene::Any : CheckpointScene::Same;
       const CheckpointManifest manifest =
-          CheckpointStore(folder, coupler_options.scene_digest).latest(skipped);
+          source.increment ? store.at(*source.increment, which) : store.latest(skipped, which);
       for (const auto& why : skipped)
         std::cerr << "flexdie-coupler: checkpoint skipped: " << why << std::endl;
+      std::string branch;
+      if (source.branch) {
+        coupler_options.restart_changes = sceneBranchChanges(
+            readStateFile(manifest.sceneFile()), manifest.sceneFile(), options.at("scene"));
+        branch = " (a branch into " + folder + "; changed:";
+        for (const auto& [field, change] : coupler_options.restart_changes)
+          branch += " " + field + " " + change + ";";
+        branch += coupler_options.restart_changes.empty() ? " nothing)" : ")";
+      }
       std::cerr << "flexdie-coupler: restarting from the checkpoint of increment "
-                << manifest.increment << " in " << manifest.folder << std::endl;
+                << manifest.increment << " in " << manifest.folder << branch << std::endl;
+      coupler_options.restart_run_folder = source.run;
       for (const auto& p : scene.participants) {
         if (!manifest.files.count(p.role))
           throw UserError("cannot restart: the checkpoint " + manifest.folder +

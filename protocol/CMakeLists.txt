@@ -15,6 +15,7 @@ add_library(flexdie_protocol
   RemoteParticipant.cpp
   RunRecordWriter.cpp
   RunToken.cpp
+  SceneBranch.cpp
   SceneLoader.cpp
   SceneReader.cpp
   SheetBlock.cpp

@@ -39,6 +39,12 @@ void writeRunRecord(const RunRecord& run, const std::string& path) {
   for (const auto& [k, v] : run.final_summary) (*r.mutable_final_summary())[k] = v;
   for (const auto& w : run.warnings) r.add_warnings(w);
   for (const auto& process : run.processes) toRecord(process, *r.add_processes());
+  if (run.restart) {
+    r.mutable_restart()->set_from(run.restart->from);
+    r.mutable_restart()->set_increment(run.restart->increment);
+    for (const auto& [k, v] : run.restart->changed)
+      (*r.mutable_restart()->mutable_changed())[k] = v;
+  }
   std::string json;
   google::protobuf::util::JsonPrintOptions print;
   print.add_whitespace = true;

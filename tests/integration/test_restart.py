@@ -13,6 +13,7 @@ Environment (set by CTest): FLEXDIE_BIN, FLEXDIE_SOURCE, PYTHONPATH.
 import csv
 import filecmp
 import glob
+import json
 import os
 import random
 import shutil
@@ -171,6 +172,135 @@ class Restart(UninterruptedRun):
         done = restart(output)
         self.assertEqual(done.returncode, 0, done.stderr)
         self.assertIn("restarting from the checkpoint of increment %d" % latest, done.stderr)
+
+
+def changed_scene(folder, name, *replacements, scene=SCENE):
+    """A copy of `scene` in `folder` with each (old, new) text replaced (each must occur)."""
+    with open(scene) as f:
+        text = f.read()
+    for old, new in replacements:
+        assert old in text, old
+        text = text.replace(old, new)
+    path = os.path.join(folder, name + ".textproto")
+    with open(path, "w") as f:
+        f.write(text)
+    return path
+
+
+def branch(checkpoint, output, scene):
+    """--restart CHECKPOINT --output OUTPUT: a branch into a new folder."""
+    return subprocess.run([COUPLER, "--scene", scene, "--launch", "--restart", checkpoint,
+                           "--output", output], capture_output=True, text=True, timeout=240)
+
+
+def folder_digest(folder):
+    """Every file's bytes and modification time under `folder` (the old run's files must stay)."""
+    found = {}
+    for root, _, files in os.walk(folder):
+        for name in files:
+            path = os.path.join(root, name)
+            if not os.path.isfile(path):
+                continue  # the socket coupler.ipc
+            with open(path, "rb") as f:
+                found[os.path.relpath(path, folder)] = (f.read(), os.stat(path).st_mtime_ns)
+    return found
+
+
+class BranchingRestart(UninterruptedRun):
+    """A branch (--restart RUN/checkpoint/<k> --output NEW) goes on from checkpoint k of a run
+    killed (SIGKILL to the coupler) about half-way, with a scene whose numerical settings may
+    differ; that run's folder is only read."""
+
+    @classmethod
+    def setUpClass(cls):
+        super().setUpClass()
+        cls.part = os.path.join(cls.tmp, "part")
+        killed_after(cls.part, cls.increments // 2, lambda p: p.send_signal(signal.SIGKILL))
+        time.sleep(0.5)  # the orphaned participants notice the coupler is gone and stop
+        folder = os.path.join(cls.part, "checkpoint")
+        cls.k = max(int(k) for k in os.listdir(folder)
+                    if os.path.exists(os.path.join(folder, k, "manifest")))
+        cls.checkpoint = os.path.join(folder, str(cls.k))
+
+    def setUp(self):
+        self.before = folder_digest(self.part)
+
+    def tearDown(self):
+        self.assertEqual(folder_digest(self.part), self.before)  # the old run is only read
+
+    def record(self, output):
+        with open(os.path.join(output, "run.json")) as f:
+            return json.load(f)
+
+    def test_a_branch_without_change_is_the_uninterrupted_run(self):
+        output = os.path.join(self.tmp, "branch_same")
+        done = branch(self.checkpoint, output, SCENE)
+        self.assertEqual(done.returncode, 0, done.stderr)
+        self.assertIn("restarting from the checkpoint of increment %d" % self.k, done.stderr)
+        self.assertSameRun(output)
+        restart = self.record(output)["restart"]
+        self.assertEqual(restart["increment"], str(self.k))  # int64 is a JSON string
+        self.assertEqual(restart["from"], os.path.realpath(self.checkpoint))
+        self.assertEqual(restart.get("changed", {}), {})
+
+    def test_a_branch_with_changed_numerics_starts_with_the_checkpoint_rows(self):
+        scene = changed_scene(self.tmp, "branch_numerics",
+                              ("strain_increment_limit: 0.001      # r2",
+                               "strain_increment_limit: 0.0015     # r2"),
+                              ("equilibrium_iterations: 2", "equilibrium_iterations: 1"))
+        output = os.path.join(self.tmp, "branch_numerics")
+        done = branch(self.checkpoint, output, scene)
+        self.assertEqual(done.returncode, 0, done.stderr)
+        full = physical_rows(os.path.join(self.full, "history.csv"))
+        rows = physical_rows(os.path.join(output, "history.csv"))
+        self.assertEqual(rows[:self.k + 1], full[:self.k + 1])  # header and the first k rows
+        self.assertNotEqual(rows[self.k + 1:], full[self.k + 1:])
+        self.assertEqual(self.record(output)["restart"]["changed"], {
+            "sheet.strain_increment_limit": "0.001 -> 0.0015",
+            "numerics.equilibrium_iterations": "2 -> 1"})
+        # It lands on the end h = 8 (to the 12 digits history.csv keeps) and writes its profile.
+        h = rows[0].index("h")
+        self.assertAlmostEqual(float(rows[-1][h]), 8.0, places=9)
+        self.assertTrue(os.path.exists(os.path.join(output, "profile_h8.csv")))
+        self.assertTrue(os.path.exists(os.path.join(output, "profile_h5.csv")))  # copied or new
+
+    def test_a_branch_that_changes_more_than_numerics_is_refused(self):
+        for name, old, new, field in [
+                ("branch_material", "young_modulus: 69800.0", "young_modulus: 70000.0",
+                 "sheet.material.young_modulus: 69800 -> 70000"),
+                ("branch_nodes", "nodes_radial: 12", "nodes_radial: 13",
+                 "die.nodes_radial: 12 -> 13"),
+                ("branch_friction", "master: \"sheet.bottom\" friction: 0.0 }\ncontact",
+                 "master: \"sheet.bottom\" friction: 0.1 }\ncontact",
+                 "contact[0].friction: 0 -> 0.1")]:
+            with self.subTest(name):
+                scene = changed_scene(self.tmp, name, (old, new))
+                output = os.path.join(self.tmp, name)
+                done = branch(self.checkpoint, output, scene)
+                self.assertNotEqual(done.returncode, 0)
+                self.assertIn(field, done.stderr)
+                self.assertIn("A branch may change only numerical settings", done.stderr)
+                self.assertFalse(os.path.exists(os.path.join(output, "history.csv")))
+
+    def test_other_refusals(self):
+        changed = changed_scene(self.tmp, "branch_eq", ("equilibrium_iterations: 2",
+                                                        "equilibrium_iterations: 1"))
+        # In place with another scene: refused, pointing to a branch.
+        copy = os.path.join(self.tmp, "in_place")
+        shutil.copytree(self.full, copy, ignore=shutil.ignore_patterns("*.ipc"))
+        done = restart(copy, scene=changed)
+        self.assertNotEqual(done.returncode, 0)
+        self.assertIn("branch into a new folder", done.stderr)
+        # Into a folder that holds a run.
+        done = branch(self.checkpoint, copy, changed)
+        self.assertNotEqual(done.returncode, 0)
+        self.assertIn("is not empty", done.stderr)
+        # A reported value the checkpoint is past.
+        lower = changed_scene(self.tmp, "branch_report", ("bulge_heights: [5.0, 8.0]",
+                                                          "bulge_heights: [0.5, 5.0, 8.0]"))
+        done = branch(self.checkpoint, os.path.join(self.tmp, "branch_report"), lower)
+        self.assertNotEqual(done.returncode, 0)
+        self.assertIn("report.bulge_heights = 0.5 lies at or below the checkpoint's h", done.stderr)
 
 
 class PythonParticipantRestart(UninterruptedRun):
