@@ -78,6 +78,11 @@ class Coupler {
   // Asks the loop to stop after the current increment (from a signal handler: async-safe).
   static void requestStop(int signal_number) { stop_signal_ = signal_number; }
   const std::map<std::string, double>& summary() const { return merged_; }
+  // The coupler's part of a checkpoint (coupler.state): what the next increments use of the past
+  // (the increment, the last r_min, the equilibrium back-off, the last summary, the targets
+  // reached, the contact's and the interface forces' states). A coupler made with
+  // CouplerOptions::restart of a checkpoint writes that checkpoint's bytes again.
+  void saveState(StateWriter& out) const;
 
  private:
   // The interface part of the residual-force correction added to the blocks' g.
@@ -168,7 +173,6 @@ class Coupler {
   // checkpoint is due), the coupler's own state, and the manifest once every file is written.
   std::string checkpointFile(std::size_t i) const;
   void writeCheckpoint(const std::vector<CommittedAnswer>& committed);
-  void saveState(StateWriter& out) const;
   void restoreState(StateReader& in);
   // A restart: which of this scene's targets the checkpoint had reached (a branch may have moved
   // the unreached ones), whether the run had ended; UserError for a moved target the checkpoint

@@ -425,9 +425,11 @@ std::map<std::string, double> NodeToSegmentContact::summary() const {
 }
 
 void NodeToSegmentContact::saveState(StateWriter& out) const {
+  // Restored and not yet prepared: the restored points are the state.
+  const std::vector<ContactPoint>& points = restored_ ? *restored_ : points_;
   out.put(last_r_min_);
-  out.putInt(static_cast<std::int64_t>(points_.size()));
-  for (const ContactPoint& c : points_) {
+  out.putInt(static_cast<std::int64_t>(points.size()));
+  for (const ContactPoint& c : points) {
     out.putInt(static_cast<std::int64_t>(c.state));
     out.put(std::vector<double>{c.lambda_n, c.lambda_t, c.beta_n, c.beta_t, c.dgap_n, c.dgap_t,
                                 c.dlambda_n, c.dlambda_t, c.xi, c.gap});

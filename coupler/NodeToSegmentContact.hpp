@@ -95,7 +95,8 @@ class NodeToSegmentContact {
   // The points' states, to return to when the coupler undoes a correction.
   const std::vector<ContactPoint>& state() const { return points_; }
   // Checkpoint and restart: the points' force states and places in the state machine, and the
-  // last r_min; restored before the first prepare(), which takes them after setting up.
+  // last r_min; restored before the first prepare(), which takes them after setting up (saved
+  // before it, the restored state is written again).
   void saveState(StateWriter& out) const;
   void restoreState(StateReader& in);
   void restore(const std::vector<ContactPoint>& points) {

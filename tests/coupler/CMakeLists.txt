@@ -1,9 +1,10 @@
-add_executable(test_coupler InterfaceSystemTest.cpp LinearTieTest.cpp LocalParticipantTest.cpp
+add_executable(test_coupler CouplerStateTest.cpp InterfaceSystemTest.cpp LinearTieTest.cpp
+                            LocalParticipantTest.cpp
                             NodeToSegmentContactTest.cpp OutOfBalanceMonitorTest.cpp
                             PenaltyCoulombLawTest.cpp ProcessLauncherTest.cpp
                             RigidToolSurfaceTest.cpp RMinimumControlTest.cpp)
-target_link_libraries(test_coupler PRIVATE flexdie::coupler flexdie::fixtures flexdie::warnings
-                                           GTest::gtest_main)
+target_link_libraries(test_coupler PRIVATE flexdie::coupler flexdie::fixtures flexdie::sheet_fem
+                                           flexdie::die_efgm flexdie::warnings GTest::gtest_main)
 gtest_discover_tests(test_coupler PROPERTIES LABELS unit ENVIRONMENT "FLEXDIE_SOURCE=${PROJECT_SOURCE_DIR}")
 
 # The coupling scheme does not see the wire format: no file of coupler/ includes a generated
