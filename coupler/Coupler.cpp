@@ -157,9 +157,11 @@ void Coupler::step(bool& ends) {
   const bool goes_on = !ends && increment_ < scene_.end.max_increments && !stop_signal_;
   last_r_min_ = decision.r_min;
   const int every = scene_.output.checkpoint_every_increments;
+  const double every_s = scene_.output.checkpoint_every_seconds;
   checkpoint_due_ = std::all_of(peers_.begin(), peers_.end(),
                                 [](const auto& peer) { return peer->savesState(); }) &&
-                    (!goes_on || (every > 0 && increment_ % every == 0));
+                    (!goes_on || (every > 0 && increment_ % every == 0) ||
+                     (every_s > 0 && since(last_checkpoint_) >= every_s));
   std::optional<IncrementLoad> next;
   if (goes_on) next = trialLoad(increment_ + 1);
   if (contact_) contact_->commit(decision.r_min);
@@ -582,6 +584,7 @@ void Coupler::writeCheckpoint(const std::vector<CommittedAnswer>& committed) {
   saveState(state);
   files["coupler"] = writeStateFile(checkpoints_.fileOf(increment_, "coupler"), state.bytes());
   checkpoints_.complete(increment_, files);
+  last_checkpoint_ = std::chrono::steady_clock::now();
 }
 
 // What the next increments use of the past: the load and control state, the contact's and the

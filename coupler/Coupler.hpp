@@ -10,6 +10,7 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <chrono>
 #include <csignal>
 #include <map>
 #include <memory>
@@ -201,7 +202,9 @@ class Coupler {
   RMinimumControl control_;
   CheckpointStore checkpoints_;
   bool checkpoint_due_ = false;  // this increment ends with a checkpoint
-  bool ended_ = false;           // the end condition is reached (a restart from the last one)
+  // When the last checkpoint was written (output.checkpoint_every_seconds), or the coupler made.
+  std::chrono::steady_clock::time_point last_checkpoint_ = std::chrono::steady_clock::now();
+  bool ended_ = false;  // the end condition is reached (a restart from the last one)
   // Equilibrium iteration back-off (Coupler::step).
   static constexpr long kMaxEquilibriumBackoff = 64;
   int failed_iterations_ = 0;  // undone iterations in a row

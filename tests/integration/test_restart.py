@@ -319,6 +319,30 @@ class PythonParticipantRestart(UninterruptedRun):
     def test_python_participant_killed_while_writing_its_checkpoint(self):
         self.killedDuringWrite("right")
 
+    def test_a_checkpoint_every_seconds(self):
+        # output.checkpoint_every_seconds: 1e-9 in place of every 10 increments: a checkpoint at
+        # the end of every increment, the last two kept. A kill half-way through increment 3's
+        # checkpoint shows it was taken at 3 (with no checkpoint_every_increments); the restart
+        # goes on from 2's.
+        program = os.path.join(os.path.dirname(SCENE), "..", "..", "fixtures", "spring_chain.py")
+        scene = changed_scene(self.tmp, "every_seconds",
+                              ("checkpoint_every_increments: 10", "checkpoint_every_seconds: 1e-9"),
+                              ("{scene}/../../fixtures/spring_chain.py", os.path.abspath(program)),
+                              scene=CHAINS)
+        every = os.path.join(self.tmp, "every_seconds")
+        done = run(every, scene=scene)
+        self.assertEqual(done.returncode, 0, done.stderr)
+        self.assertEqual(sorted(int(k) for k in os.listdir(os.path.join(every, "checkpoint"))),
+                         [self.increments - 1, self.increments])
+        output = os.path.join(self.tmp, "every_seconds_killed")
+        env = dict(os.environ, FLEXDIE_TEST_KILL_DURING_CHECKPOINT="/checkpoint/3/right.state")
+        self.assertNotEqual(run(output, env=env, scene=scene).returncode, 0)
+        self.assertTrue(os.path.exists(os.path.join(output, "checkpoint", "3", "right.state.tmp")))
+        done = restart(output, scene=scene)
+        self.assertEqual(done.returncode, 0, done.stderr)
+        self.assertIn("restarting from the checkpoint of increment 2", done.stderr)
+        self.assertSameRun(output)
+
     def test_python_participant_killed_at_a_random_increment(self):
         output = os.path.join(self.tmp, "python_kill9")
         stop_at = self.random.randint(2 * EVERY, self.increments - 3 * EVERY)

@@ -233,6 +233,18 @@ TEST(SceneLoader, TangentReuseOutsideItsRangeIsRejected) {
   EXPECT_NE(e.find("die.tangent_reuse = 11 lies outside [0, 10]"), std::string::npos) << e;
 }
 
+TEST(SceneLoader, CheckpointEverySecondsIsNonNegative) {
+  const std::string e =
+      sceneError(std::string(kChain) + "output { checkpoint_every_seconds: -1 }\n");
+  EXPECT_NE(e.find("output.checkpoint_every_seconds = -1 lies outside [0, 1e+09]"),
+            std::string::npos)
+      << e;
+  EXPECT_EQ(parseScene(std::string(kChain) + "output { checkpoint_every_seconds: 0.5 }\n", "s")
+                .output.checkpoint_every_seconds,
+            0.5);
+  EXPECT_EQ(parseScene(kChain, "s").output.checkpoint_every_seconds, 0.0);  // off by default
+}
+
 TEST(SceneLoader, MissingEndConditionIsAnError) {
   const std::string e = sceneError(R"(name: "t"
 participant { role: "a" }
