@@ -16,7 +16,7 @@ gtest_discover_tests(test_coupled_identity PROPERTIES LABELS integration TIMEOUT
 
 # Failure behaviour, the launcher and the coupled runs, driven from Python: label integration
 # for the coarse scenes and stand-ins, slow for the full scenes and the hard cases.
-set(flexdie_python_integration failures launcher coupled_checks usage python_die restart)
+set(flexdie_python_integration failures launcher coupled_checks usage python_die)
 set(flexdie_python_slow hydraulic_bulge hard_cases full_scene_a)
 foreach(name ${flexdie_python_integration} ${flexdie_python_slow})
   set(label integration)
@@ -26,6 +26,19 @@ foreach(name ${flexdie_python_integration} ${flexdie_python_slow})
   add_test(NAME integration.${name}
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_${name}.py -v)
   set_tests_properties(integration.${name} PROPERTIES LABELS ${label} TIMEOUT 300
+    ENVIRONMENT "FLEXDIE_BIN=${PROJECT_BINARY_DIR}/bin;FLEXDIE_SOURCE=${PROJECT_SOURCE_DIR};FLEXDIE_BUILD=${PROJECT_BINARY_DIR};PYTHONPATH=${PROJECT_BINARY_DIR}/python")
+endforeach()
+# Checkpoint and restart, one CTest test per group of test_restart.py's classes so that they
+# run side by side: scene A's kills and refusals with the spring chains' (restart), scene A's
+# branches (restart_branch), scene B's kills (restart_scene_b).
+foreach(part "restart;Restart PythonParticipantRestart" "restart_branch;BranchingRestart"
+             "restart_scene_b;RestartSceneB")
+  list(GET part 0 name)
+  list(GET part 1 classes)
+  separate_arguments(classes)
+  add_test(NAME integration.${name}
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_restart.py -v ${classes})
+  set_tests_properties(integration.${name} PROPERTIES LABELS integration TIMEOUT 300
     ENVIRONMENT "FLEXDIE_BIN=${PROJECT_BINARY_DIR}/bin;FLEXDIE_SOURCE=${PROJECT_SOURCE_DIR};FLEXDIE_BUILD=${PROJECT_BINARY_DIR};PYTHONPATH=${PROJECT_BINARY_DIR}/python")
 endforeach()
 # The full scene A to h = 30 takes about 1 min here; its guard against a hang is longer.

@@ -1,4 +1,4 @@
-"""Checkpoint and restart (docs/protocol.md, "Checkpoint and restart") on a coarse scene A.
+"""Checkpoint and restart (docs/protocol.md, "Checkpoint and restart") on the coarse scenes A and B.
 
 Each test kills one of the three processes with SIGKILL at a random increment (the coupler from
 outside, the sheet and the die half-way through writing a checkpoint file, through the test hook
@@ -7,7 +7,12 @@ non-timing column) and the profile files with an uninterrupted run: identical by
 refusals: a checkpoint of another scene file, of another software version, a truncated state
 file (the previous good checkpoint is used). The same on two spring chains, one of them the Python
 stand-in (tests/fixtures/spring_chain.py on the Python client), killed with SIGKILL from outside
-at a random increment and half-way through writing its checkpoint file.
+at a random increment and half-way through writing its checkpoint file; output.checkpoint_every_seconds
+on the chains. The coarse scene B: each of its three processes killed half-way through writing
+its checkpoint and killed at a random increment. Branching restarts (--restart DIR --output NEW
+with a scene of changed numerical settings) on scene A: the first k rows, run.json's record of
+the change, the refusals naming the field, and a branch without change equal to the
+uninterrupted run.
 Environment (set by CTest): FLEXDIE_BIN, FLEXDIE_SOURCE, PYTHONPATH.
 """
 import csv
@@ -301,6 +306,63 @@ class BranchingRestart(UninterruptedRun):
         done = branch(self.checkpoint, os.path.join(self.tmp, "branch_report"), lower)
         self.assertNotEqual(done.returncode, 0)
         self.assertIn("report.bulge_heights = 0.5 lies at or below the checkpoint's h", done.stderr)
+
+
+class RestartSceneB(UninterruptedRun):
+    """The coarse scene B (tests/integration/scenes/coarse_scene_b.textproto: friction 0.1, the
+    rigid die ring, so sticking and slipping contact points and the tool's contact are in the
+    coupler's state) checkpointed every EVERY increments: each process killed half-way through
+    writing its checkpoint file, and each killed with SIGKILL from outside at a random increment
+    (outside a checkpoint write, mostly), then restarted."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.scene_folder = tempfile.mkdtemp(prefix="flexdie_restart_b_")
+        cls.scene = changed_scene(cls.scene_folder, "restart_scene_b",
+                                  ("output { vtk: false", "output { checkpoint_every_increments: "
+                                   + str(EVERY) + " vtk: false"),
+                                  scene=os.path.join(os.path.dirname(SCENE),
+                                                     "coarse_scene_b.textproto"))
+        super().setUpClass()
+
+    @classmethod
+    def tearDownClass(cls):
+        super().tearDownClass()
+        shutil.rmtree(cls.scene_folder, ignore_errors=True)
+
+    def killedAtRandom(self, role):
+        output = os.path.join(self.tmp, "kill9_" + role)
+        stop_at = self.random.randint(2 * EVERY, self.increments - 2 * EVERY)
+
+        def kill(coupler):
+            if role == "coupler":
+                coupler.send_signal(signal.SIGKILL)
+                return
+            with open(os.path.join(output, "participants.pid")) as f:
+                pids = dict(line.split() for line in f)
+            os.kill(int(pids[role]), signal.SIGKILL)
+
+        self.assertNotEqual(killed_after(output, stop_at, kill, self.scene), 0)
+        time.sleep(0.5)  # orphans of a killed coupler notice it is gone and stop
+        self.restartAndCompare(output)
+
+    def test_sheet_killed_while_writing_its_checkpoint(self):
+        self.killedDuringWrite("sheet")
+
+    def test_die_killed_while_writing_its_checkpoint(self):
+        self.killedDuringWrite("die")
+
+    def test_coupler_killed_while_writing_its_checkpoint(self):
+        self.killedDuringWrite("coupler")
+
+    def test_sheet_killed_at_a_random_increment(self):
+        self.killedAtRandom("sheet")
+
+    def test_die_killed_at_a_random_increment(self):
+        self.killedAtRandom("die")
+
+    def test_coupler_killed_at_a_random_increment(self):
+        self.killedAtRandom("coupler")
 
 
 class PythonParticipantRestart(UninterruptedRun):
