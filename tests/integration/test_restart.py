@@ -121,7 +121,10 @@ class UninterruptedRun(unittest.TestCase):
         self.assertIn("checkpoint/%d/manifest is missing" % k, done.stderr)
 
 
-class Restart(UninterruptedRun):
+class KilledWhileWriting:
+    """Each of the sheet, the die and the coupler killed half-way through writing a checkpoint
+    (mixed into an UninterruptedRun of a sheet-and-die scene)."""
+
     def test_sheet_killed_while_writing_its_checkpoint(self):
         self.killedDuringWrite("sheet")
 
@@ -130,6 +133,9 @@ class Restart(UninterruptedRun):
 
     def test_coupler_killed_while_writing_its_checkpoint(self):
         self.killedDuringWrite("coupler")
+
+
+class Restart(KilledWhileWriting, UninterruptedRun):
 
     def test_coupler_killed_at_a_random_increment(self):
         output = os.path.join(self.tmp, "coupler_kill9")
@@ -308,7 +314,7 @@ class BranchingRestart(UninterruptedRun):
         self.assertIn("report.bulge_heights = 0.5 lies at or below the checkpoint's h", done.stderr)
 
 
-class RestartSceneB(UninterruptedRun):
+class RestartSceneB(KilledWhileWriting, UninterruptedRun):
     """The coarse scene B (tests/integration/scenes/coarse_scene_b.textproto: friction 0.1, the
     rigid die ring, so sticking and slipping contact points and the tool's contact are in the
     coupler's state) checkpointed every EVERY increments: each process killed half-way through
@@ -345,15 +351,6 @@ class RestartSceneB(UninterruptedRun):
         self.assertNotEqual(killed_after(output, stop_at, kill, self.scene), 0)
         time.sleep(0.5)  # orphans of a killed coupler notice it is gone and stop
         self.restartAndCompare(output)
-
-    def test_sheet_killed_while_writing_its_checkpoint(self):
-        self.killedDuringWrite("sheet")
-
-    def test_die_killed_while_writing_its_checkpoint(self):
-        self.killedDuringWrite("die")
-
-    def test_coupler_killed_while_writing_its_checkpoint(self):
-        self.killedDuringWrite("coupler")
 
     def test_sheet_killed_at_a_random_increment(self):
         self.killedAtRandom("sheet")
