@@ -101,6 +101,11 @@ std::string CheckpointStore::check(const std::string& folder, CheckpointScene sc
   return {};
 }
 
+void CheckpointStore::discardAfter(long increment) const {
+  for (long k : increments())
+    if (k > increment) std::filesystem::remove_all(folderOf(k));
+}
+
 CheckpointManifest CheckpointStore::at(long increment, CheckpointScene scene) const {
   CheckpointManifest m;
   if (const std::string why = check(folderOf(increment), scene, m); !why.empty())

@@ -42,6 +42,9 @@ class CheckpointStore {
   // are whole; why each newer one was skipped into `skipped`. UserError listing them when none.
   CheckpointManifest latest(std::vector<std::string>& skipped,
                             CheckpointScene scene = CheckpointScene::Same) const;
+  // A restart in place from `increment`: the checkpoint folders of later increments (of the run
+  // it goes on from, or torn) are removed, so that the run's own later ones take their place.
+  void discardAfter(long increment) const;
   // The checkpoint of `increment`; UserError saying why when it is not usable.
   CheckpointManifest at(long increment, CheckpointScene scene = CheckpointScene::Same) const;
 

@@ -271,6 +271,7 @@ int main(int argc, char** argv) {
       }
       std::cerr << "flexdie-coupler: restarting from the checkpoint of increment "
                 << manifest.increment << " in " << manifest.folder << branch << std::endl;
+      if (!source.branch) store.discardAfter(manifest.increment);
       coupler_options.restart_run_folder = source.run;
       for (const auto& p : scene.participants) {
         if (!manifest.files.count(p.role))

@@ -142,7 +142,7 @@ void readCoupling(const SceneReader& in, const Node& root, SceneParameters& scen
 }  // namespace
 
 SceneParameters parseScene(const std::string& text, const std::string& source_name) {
-  const auto parsed = parseSceneText(text, source_name);
+  const auto parsed = parseSceneText(text, source_name, Bodies::None);
   const SceneReader in(source_name);
   const Node root{parsed->message, &parsed->tree, "", {0, 0}};
   SceneParameters scene;

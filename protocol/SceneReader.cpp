@@ -27,6 +27,17 @@ class CollectErrors : public pb::io::ErrorCollector {
   std::string first_;
 };
 
+// Finds no extension: every body is skipped as of a type the program does not link.
+class NoBodies : public pb::TextFormat::Finder {
+ public:
+  const pb::FieldDescriptor* FindExtension(pb::Message*, const std::string&) const override {
+    return nullptr;
+  }
+  const pb::FieldDescriptor* FindExtensionByNumber(const pb::Descriptor*, int) const override {
+    return nullptr;
+  }
+};
+
 }  // namespace
 
 std::string Range::text() const {
@@ -35,8 +46,8 @@ std::string Range::text() const {
   return out.str();
 }
 
-std::unique_ptr<ParsedScene> parseSceneText(const std::string& text,
-                                            const std::string& source_name) {
+std::unique_ptr<ParsedScene> parseSceneText(const std::string& text, const std::string& source_name,
+                                            Bodies bodies) {
   auto scene = std::make_unique<ParsedScene>();
   scene->file = source_name;
   pb::TextFormat::Parser parser;
@@ -45,6 +56,8 @@ std::unique_ptr<ParsedScene> parseSceneText(const std::string& text,
   parser.WriteLocationsTo(&scene->tree);
   // A body whose type this program does not link is another participant's business.
   parser.AllowUnknownExtension(true);
+  static const NoBodies no_bodies;
+  if (bodies == Bodies::None) parser.SetFinder(&no_bodies);
   if (!parser.ParseFromString(text, &scene->message))
     throw UserError(errors.first().empty() ? source_name + ": not a valid scene" : errors.first());
   return scene;

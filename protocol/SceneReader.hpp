@@ -51,10 +51,15 @@ struct ParsedScene {
   pb::TextFormat::ParseInfoTree tree;
 };
 
+// Which participants' bodies parseSceneText parses: each whose type the program links (the
+// bodies' readers, a branch's comparison), or none, all skipped as unknown (the coupler's part:
+// each participant reads its own body, whatever the program links).
+enum class Bodies { Linked, None };
+
 // The scene in `text`; a UserError "source_name:line:column: ..." at the first syntax error, a
 // field the schema lacks or a value of the wrong type.
-std::unique_ptr<ParsedScene> parseSceneText(const std::string& text,
-                                            const std::string& source_name);
+std::unique_ptr<ParsedScene> parseSceneText(const std::string& text, const std::string& source_name,
+                                            Bodies bodies = Bodies::Linked);
 // The same for a file; a UserError naming it when it cannot be read.
 std::unique_ptr<ParsedScene> readSceneFile(const std::string& path);
 

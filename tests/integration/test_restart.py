@@ -145,6 +145,19 @@ class Restart(KilledWhileWriting, UninterruptedRun):
         time.sleep(0.5)
         self.restartAndCompare(output)
 
+    def test_restart_in_place_from_a_named_checkpoint(self):
+        # --restart RUN/checkpoint/<k> with the last two kept, k and the end N: the run goes on
+        # from k in RUN, the end's checkpoint written anew.
+        output = os.path.join(self.tmp, "named")
+        shutil.copytree(self.full, output, ignore=shutil.ignore_patterns("*.ipc"))
+        kept = sorted(int(k) for k in os.listdir(os.path.join(output, "checkpoint")))
+        done = restart(os.path.join(output, "checkpoint", str(kept[0])))
+        self.assertEqual(done.returncode, 0, done.stderr)
+        self.assertIn("restarting from the checkpoint of increment %d" % kept[0], done.stderr)
+        self.assertSameRun(output)
+        self.assertEqual(sorted(int(k) for k in os.listdir(os.path.join(output, "checkpoint"))),
+                         kept)
+
     def test_restart_without_a_folder_goes_on_in_the_run_folder(self):
         output = os.path.join(self.tmp, "bare_restart")
         killed_after(output, 3 * EVERY + 1, lambda p: p.send_signal(signal.SIGKILL))
