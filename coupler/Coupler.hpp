@@ -10,6 +10,7 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <chrono>
 #include <csignal>
 #include <map>
 #include <memory>
@@ -44,10 +45,15 @@ struct CouplerOptions {
   std::string endpoint;       // for the record
   bool progress = false;      // live progress line on stderr
   std::map<std::string, std::string> command_line;
-  std::string scene_digest;  // contentDigest of the scene file (checkpoint manifests)
+  std::string scene_text;  // the scene file's bytes (each checkpoint keeps them)
   // A restart (docs/protocol.md, "Checkpoint and restart"): the checkpoint to go on from; the
-  // participants restore their files of it before the first increment.
+  // participants restore their files of it before the first increment. When it is another run's
+  // (restart_run_folder is not output_folder), a branch: history.csv starts with that run's first
+  // k rows and the outputs of the reported values it had reached are copied; its files are only
+  // read. `restart_changes`: the branch's changed settings, path -> "old -> new" (run.json).
   std::optional<CheckpointManifest> restart;
+  std::string restart_run_folder;
+  std::map<std::string, std::string> restart_changes;
 };
 
 class Coupler {
@@ -73,6 +79,11 @@ class Coupler {
   // Asks the loop to stop after the current increment (from a signal handler: async-safe).
   static void requestStop(int signal_number) { stop_signal_ = signal_number; }
   const std::map<std::string, double>& summary() const { return merged_; }
+  // The coupler's part of a checkpoint (coupler.state): what the next increments use of the past
+  // (the increment, the last r_min, the equilibrium back-off, the last summary, the targets
+  // reached, the contact's and the interface forces' states). A coupler made with
+  // CouplerOptions::restart of a checkpoint writes that checkpoint's bytes again.
+  void saveState(StateWriter& out) const;
 
  private:
   // The interface part of the residual-force correction added to the blocks' g.
@@ -163,8 +174,14 @@ class Coupler {
   // checkpoint is due), the coupler's own state, and the manifest once every file is written.
   std::string checkpointFile(std::size_t i) const;
   void writeCheckpoint(const std::vector<CommittedAnswer>& committed);
-  void saveState(StateWriter& out) const;
   void restoreState(StateReader& in);
+  // A restart: which of this scene's targets the checkpoint had reached (a branch may have moved
+  // the unreached ones), whether the run had ended; UserError for a moved target the checkpoint
+  // is already past.
+  void restoreTargets(const std::vector<Target>& saved);
+  // A branch: the outputs of the reported values the checkpoint had reached, copied from the
+  // checkpoint's run folder.
+  void copyReachedOutputs() const;
 
   SceneParameters scene_;
   CouplerOptions options_;
@@ -185,7 +202,9 @@ class Coupler {
   RMinimumControl control_;
   CheckpointStore checkpoints_;
   bool checkpoint_due_ = false;  // this increment ends with a checkpoint
-  bool ended_ = false;           // the end condition is reached (a restart from the last one)
+  // When the last checkpoint was written (output.checkpoint_every_seconds), or the coupler made.
+  std::chrono::steady_clock::time_point last_checkpoint_ = std::chrono::steady_clock::now();
+  bool ended_ = false;  // the end condition is reached (a restart from the last one)
   // Equilibrium iteration back-off (Coupler::step).
   static constexpr long kMaxEquilibriumBackoff = 64;
   int failed_iterations_ = 0;  // undone iterations in a row

@@ -1,4 +1,4 @@
-"""Checkpoint and restart (docs/protocol.md, "Checkpoint and restart") on a coarse scene A.
+"""Checkpoint and restart (docs/protocol.md, "Checkpoint and restart") on the coarse scenes A and B.
 
 Each test kills one of the three processes with SIGKILL at a random increment (the coupler from
 outside, the sheet and the die half-way through writing a checkpoint file, through the test hook
@@ -7,12 +7,18 @@ non-timing column) and the profile files with an uninterrupted run: identical by
 refusals: a checkpoint of another scene file, of another software version, a truncated state
 file (the previous good checkpoint is used). The same on two spring chains, one of them the Python
 stand-in (tests/fixtures/spring_chain.py on the Python client), killed with SIGKILL from outside
-at a random increment and half-way through writing its checkpoint file.
+at a random increment and half-way through writing its checkpoint file; output.checkpoint_every_seconds
+on the chains. The coarse scene B: each of its three processes killed half-way through writing
+its checkpoint and killed at a random increment. Branching restarts (--restart DIR --output NEW
+with a scene of changed numerical settings) on scene A: the first k rows, run.json's record of
+the change, the refusals naming the field, and a branch without change equal to the
+uninterrupted run.
 Environment (set by CTest): FLEXDIE_BIN, FLEXDIE_SOURCE, PYTHONPATH.
 """
 import csv
 import filecmp
 import glob
+import json
 import os
 import random
 import shutil
@@ -115,7 +121,10 @@ class UninterruptedRun(unittest.TestCase):
         self.assertIn("checkpoint/%d/manifest is missing" % k, done.stderr)
 
 
-class Restart(UninterruptedRun):
+class KilledWhileWriting:
+    """Each of the sheet, the die and the coupler killed half-way through writing a checkpoint
+    (mixed into an UninterruptedRun of a sheet-and-die scene)."""
+
     def test_sheet_killed_while_writing_its_checkpoint(self):
         self.killedDuringWrite("sheet")
 
@@ -125,6 +134,9 @@ class Restart(UninterruptedRun):
     def test_coupler_killed_while_writing_its_checkpoint(self):
         self.killedDuringWrite("coupler")
 
+
+class Restart(KilledWhileWriting, UninterruptedRun):
+
     def test_coupler_killed_at_a_random_increment(self):
         output = os.path.join(self.tmp, "coupler_kill9")
         stop_at = self.random.randint(3 * EVERY, self.increments - 2 * EVERY)
@@ -132,6 +144,19 @@ class Restart(UninterruptedRun):
         # The orphaned participants notice the coupler is gone and stop.
         time.sleep(0.5)
         self.restartAndCompare(output)
+
+    def test_restart_in_place_from_a_named_checkpoint(self):
+        # --restart RUN/checkpoint/<k> with the last two kept, k and the end N: the run goes on
+        # from k in RUN, the end's checkpoint written anew.
+        output = os.path.join(self.tmp, "named")
+        shutil.copytree(self.full, output, ignore=shutil.ignore_patterns("*.ipc"))
+        kept = sorted(int(k) for k in os.listdir(os.path.join(output, "checkpoint")))
+        done = restart(os.path.join(output, "checkpoint", str(kept[0])))
+        self.assertEqual(done.returncode, 0, done.stderr)
+        self.assertIn("restarting from the checkpoint of increment %d" % kept[0], done.stderr)
+        self.assertSameRun(output)
+        self.assertEqual(sorted(int(k) for k in os.listdir(os.path.join(output, "checkpoint"))),
+                         kept)
 
     def test_restart_without_a_folder_goes_on_in_the_run_folder(self):
         output = os.path.join(self.tmp, "bare_restart")
@@ -173,6 +198,183 @@ class Restart(UninterruptedRun):
         self.assertIn("restarting from the checkpoint of increment %d" % latest, done.stderr)
 
 
+def changed_scene(folder, name, *replacements, scene=SCENE):
+    """A copy of `scene` in `folder` with each (old, new) text replaced (each must occur)."""
+    with open(scene) as f:
+        text = f.read()
+    for old, new in replacements:
+        assert old in text, old
+        text = text.replace(old, new)
+    path = os.path.join(folder, name + ".textproto")
+    with open(path, "w") as f:
+        f.write(text)
+    return path
+
+
+def branch(checkpoint, output, scene):
+    """--restart CHECKPOINT --output OUTPUT: a branch into a new folder."""
+    return subprocess.run([COUPLER, "--scene", scene, "--launch", "--restart", checkpoint,
+                           "--output", output], capture_output=True, text=True, timeout=240)
+
+
+def folder_digest(folder):
+    """Every file's bytes and modification time under `folder` (the old run's files must stay)."""
+    found = {}
+    for root, _, files in os.walk(folder):
+        for name in files:
+            path = os.path.join(root, name)
+            if not os.path.isfile(path):
+                continue  # the socket coupler.ipc
+            with open(path, "rb") as f:
+                found[os.path.relpath(path, folder)] = (f.read(), os.stat(path).st_mtime_ns)
+    return found
+
+
+class BranchingRestart(UninterruptedRun):
+    """A branch (--restart RUN/checkpoint/<k> --output NEW) goes on from checkpoint k of a run
+    killed (SIGKILL to the coupler) about half-way, with a scene whose numerical settings may
+    differ; that run's folder is only read."""
+
+    @classmethod
+    def setUpClass(cls):
+        super().setUpClass()
+        cls.part = os.path.join(cls.tmp, "part")
+        killed_after(cls.part, cls.increments // 2, lambda p: p.send_signal(signal.SIGKILL))
+        time.sleep(0.5)  # the orphaned participants notice the coupler is gone and stop
+        folder = os.path.join(cls.part, "checkpoint")
+        cls.k = max(int(k) for k in os.listdir(folder)
+                    if os.path.exists(os.path.join(folder, k, "manifest")))
+        cls.checkpoint = os.path.join(folder, str(cls.k))
+
+    def setUp(self):
+        self.before = folder_digest(self.part)
+
+    def tearDown(self):
+        self.assertEqual(folder_digest(self.part), self.before)  # the old run is only read
+
+    def record(self, output):
+        with open(os.path.join(output, "run.json")) as f:
+            return json.load(f)
+
+    def test_a_branch_without_change_is_the_uninterrupted_run(self):
+        output = os.path.join(self.tmp, "branch_same")
+        done = branch(self.checkpoint, output, SCENE)
+        self.assertEqual(done.returncode, 0, done.stderr)
+        self.assertIn("restarting from the checkpoint of increment %d" % self.k, done.stderr)
+        self.assertSameRun(output)
+        restart = self.record(output)["restart"]
+        self.assertEqual(restart["increment"], str(self.k))  # int64 is a JSON string
+        self.assertEqual(restart["from"], os.path.realpath(self.checkpoint))
+        self.assertEqual(restart.get("changed", {}), {})
+
+    def test_a_branch_with_changed_numerics_starts_with_the_checkpoint_rows(self):
+        scene = changed_scene(self.tmp, "branch_numerics",
+                              ("strain_increment_limit: 0.001      # r2",
+                               "strain_increment_limit: 0.0015     # r2"),
+                              ("equilibrium_iterations: 2", "equilibrium_iterations: 1"))
+        output = os.path.join(self.tmp, "branch_numerics")
+        done = branch(self.checkpoint, output, scene)
+        self.assertEqual(done.returncode, 0, done.stderr)
+        full = physical_rows(os.path.join(self.full, "history.csv"))
+        rows = physical_rows(os.path.join(output, "history.csv"))
+        self.assertEqual(rows[:self.k + 1], full[:self.k + 1])  # header and the first k rows
+        self.assertNotEqual(rows[self.k + 1:], full[self.k + 1:])
+        self.assertEqual(self.record(output)["restart"]["changed"], {
+            "sheet.strain_increment_limit": "0.001 -> 0.0015",
+            "numerics.equilibrium_iterations": "2 -> 1"})
+        # It lands on the end h = 8 (to the 12 digits history.csv keeps) and writes its profile.
+        h = rows[0].index("h")
+        self.assertAlmostEqual(float(rows[-1][h]), 8.0, places=9)
+        self.assertTrue(os.path.exists(os.path.join(output, "profile_h8.csv")))
+        self.assertTrue(os.path.exists(os.path.join(output, "profile_h5.csv")))  # copied or new
+
+    def test_a_branch_that_changes_more_than_numerics_is_refused(self):
+        for name, old, new, field in [
+                ("branch_material", "young_modulus: 69800.0", "young_modulus: 70000.0",
+                 "sheet.material.young_modulus: 69800 -> 70000"),
+                ("branch_nodes", "nodes_radial: 12", "nodes_radial: 13",
+                 "die.nodes_radial: 12 -> 13"),
+                ("branch_friction", "master: \"sheet.bottom\" friction: 0.0 }\ncontact",
+                 "master: \"sheet.bottom\" friction: 0.1 }\ncontact",
+                 "contact[0].friction: 0 -> 0.1")]:
+            with self.subTest(name):
+                scene = changed_scene(self.tmp, name, (old, new))
+                output = os.path.join(self.tmp, name)
+                done = branch(self.checkpoint, output, scene)
+                self.assertNotEqual(done.returncode, 0)
+                self.assertIn(field, done.stderr)
+                self.assertIn("A branch may change only numerical settings", done.stderr)
+                self.assertFalse(os.path.exists(os.path.join(output, "history.csv")))
+
+    def test_other_refusals(self):
+        changed = changed_scene(self.tmp, "branch_eq", ("equilibrium_iterations: 2",
+                                                        "equilibrium_iterations: 1"))
+        # In place with another scene: refused, pointing to a branch.
+        copy = os.path.join(self.tmp, "in_place")
+        shutil.copytree(self.full, copy, ignore=shutil.ignore_patterns("*.ipc"))
+        done = restart(copy, scene=changed)
+        self.assertNotEqual(done.returncode, 0)
+        self.assertIn("branch into a new folder", done.stderr)
+        # Into a folder that holds a run.
+        done = branch(self.checkpoint, copy, changed)
+        self.assertNotEqual(done.returncode, 0)
+        self.assertIn("is not empty", done.stderr)
+        # A reported value the checkpoint is past.
+        lower = changed_scene(self.tmp, "branch_report", ("bulge_heights: [5.0, 8.0]",
+                                                          "bulge_heights: [0.5, 5.0, 8.0]"))
+        done = branch(self.checkpoint, os.path.join(self.tmp, "branch_report"), lower)
+        self.assertNotEqual(done.returncode, 0)
+        self.assertIn("report.bulge_heights = 0.5 lies at or below the checkpoint's h", done.stderr)
+
+
+class RestartSceneB(KilledWhileWriting, UninterruptedRun):
+    """The coarse scene B (tests/integration/scenes/coarse_scene_b.textproto: friction 0.1, the
+    rigid die ring, so sticking and slipping contact points and the tool's contact are in the
+    coupler's state) checkpointed every EVERY increments: each process killed half-way through
+    writing its checkpoint file, and each killed with SIGKILL from outside at a random increment
+    (outside a checkpoint write, mostly), then restarted."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.scene_folder = tempfile.mkdtemp(prefix="flexdie_restart_b_")
+        cls.scene = changed_scene(cls.scene_folder, "restart_scene_b",
+                                  ("output { vtk: false", "output { checkpoint_every_increments: "
+                                   + str(EVERY) + " vtk: false"),
+                                  scene=os.path.join(os.path.dirname(SCENE),
+                                                     "coarse_scene_b.textproto"))
+        super().setUpClass()
+
+    @classmethod
+    def tearDownClass(cls):
+        super().tearDownClass()
+        shutil.rmtree(cls.scene_folder, ignore_errors=True)
+
+    def killedAtRandom(self, role):
+        output = os.path.join(self.tmp, "kill9_" + role)
+        stop_at = self.random.randint(2 * EVERY, self.increments - 2 * EVERY)
+
+        def kill(coupler):
+            if role == "coupler":
+                coupler.send_signal(signal.SIGKILL)
+                return
+            with open(os.path.join(output, "participants.pid")) as f:
+                pids = dict(line.split() for line in f)
+            os.kill(int(pids[role]), signal.SIGKILL)
+
+        self.assertNotEqual(killed_after(output, stop_at, kill, self.scene), 0)
+        time.sleep(0.5)  # orphans of a killed coupler notice it is gone and stop
+        self.restartAndCompare(output)
+
+    def test_sheet_killed_at_a_random_increment(self):
+        self.killedAtRandom("sheet")
+
+    def test_die_killed_at_a_random_increment(self):
+        self.killedAtRandom("die")
+
+    def test_coupler_killed_at_a_random_increment(self):
+        self.killedAtRandom("coupler")
+
+
 class PythonParticipantRestart(UninterruptedRun):
     """restart_chains: 'left' the C++ spring chain, 'right' the Python one; the profiles
     compared are left_final.csv and right_final.csv."""
@@ -188,6 +390,30 @@ class PythonParticipantRestart(UninterruptedRun):
 
     def test_python_participant_killed_while_writing_its_checkpoint(self):
         self.killedDuringWrite("right")
+
+    def test_a_checkpoint_every_seconds(self):
+        # output.checkpoint_every_seconds: 1e-9 in place of every 10 increments: a checkpoint at
+        # the end of every increment, the last two kept. A kill half-way through increment 3's
+        # checkpoint shows it was taken at 3 (with no checkpoint_every_increments); the restart
+        # goes on from 2's.
+        program = os.path.join(os.path.dirname(SCENE), "..", "..", "fixtures", "spring_chain.py")
+        scene = changed_scene(self.tmp, "every_seconds",
+                              ("checkpoint_every_increments: 10", "checkpoint_every_seconds: 1e-9"),
+                              ("{scene}/../../fixtures/spring_chain.py", os.path.abspath(program)),
+                              scene=CHAINS)
+        every = os.path.join(self.tmp, "every_seconds")
+        done = run(every, scene=scene)
+        self.assertEqual(done.returncode, 0, done.stderr)
+        self.assertEqual(sorted(int(k) for k in os.listdir(os.path.join(every, "checkpoint"))),
+                         [self.increments - 1, self.increments])
+        output = os.path.join(self.tmp, "every_seconds_killed")
+        env = dict(os.environ, FLEXDIE_TEST_KILL_DURING_CHECKPOINT="/checkpoint/3/right.state")
+        self.assertNotEqual(run(output, env=env, scene=scene).returncode, 0)
+        self.assertTrue(os.path.exists(os.path.join(output, "checkpoint", "3", "right.state.tmp")))
+        done = restart(output, scene=scene)
+        self.assertEqual(done.returncode, 0, done.stderr)
+        self.assertIn("restarting from the checkpoint of increment 2", done.stderr)
+        self.assertSameRun(output)
 
     def test_python_participant_killed_at_a_random_increment(self):
         output = os.path.join(self.tmp, "python_kill9")
