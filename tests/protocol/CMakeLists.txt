@@ -8,3 +8,9 @@ add_test(NAME protocol.python_client
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_python_client.py -v)
 set_tests_properties(protocol.python_client PROPERTIES LABELS unit TIMEOUT 120
   ENVIRONMENT "FLEXDIE_SOURCE=${PROJECT_SOURCE_DIR};PYTHONPATH=${PROJECT_BINARY_DIR}/python")
+
+# Benchmark (not in CTest): the ZeroMQ round trip under the three-process run (docs/performance.md).
+if(TARGET benchmark::benchmark)
+  add_executable(bench_zmq_round_trip ZmqRoundTripBenchmark.cpp)
+  target_link_libraries(bench_zmq_round_trip PRIVATE cppzmq flexdie::warnings benchmark::benchmark)
+endif()
