@@ -2,6 +2,10 @@
 """Speed of two or more builds on the same scene, in alternated rounds, at the same answer.
 
   tools/flexdie_speed.py --build OLD=path/to/old/build --build NEW=build --scene S [--rounds 5]
+  tools/flexdie_speed.py --build OLD=old/build,old/cases/a.textproto --build NEW=build,cases/a.textproto
+
+A build may bring its own scene file (NAME=DIR,SCENE: a scene as that version reads it); the
+others run --scene, and the reported heights are those of the first build's scene.
 
 Each round runs every build once, in turn (OLD, NEW, OLD, NEW, ...), so that the machine's drift
 from minute to minute falls on all of them alike. Per run it takes the coupler's own wall time
@@ -63,25 +67,29 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--build", action="append", required=True, metavar="NAME=DIR",
                     help="a build folder to time (twice or more; the first is the reference)")
-    ap.add_argument("--scene", required=True)
+    ap.add_argument("--scene", help="the scene of every build that names none")
     ap.add_argument("--rounds", type=int, default=5)
     ap.add_argument("--csv", help="write the per-build summary here")
     args = ap.parse_args()
     builds = []
     for spec in args.build:
-        name, sep, folder = spec.partition("=")
+        name, sep, rest = spec.partition("=")
+        folder, _, scene = rest.partition(",")
+        scene = scene or args.scene
         if not sep or not os.path.isfile(os.path.join(folder, "bin", "flexdie-coupler")):
             sys.exit("flexdie_speed: --build %s: give NAME=DIR with DIR/bin/flexdie-coupler" % spec)
-        builds.append((name, folder))
+        if not scene or not os.path.isfile(scene):
+            sys.exit("flexdie_speed: --build %s: no scene file (give NAME=DIR,SCENE or --scene)" % spec)
+        builds.append((name, folder, scene))
     if len(builds) < 2:
         sys.exit("flexdie_speed: give at least two --build NAME=DIR")
-    heights = reported_heights(args.scene)
-    times = {name: {"whole": [], "coupler": []} for name, _ in builds}
+    heights = reported_heights(builds[0][2])
+    times = {name: {"whole": [], "coupler": []} for name, _, _ in builds}
     last = {}
     with tempfile.TemporaryDirectory(prefix="flexdie_speed.") as tmp:
         for k in range(args.rounds):
-            for name, folder in builds:
-                result = run(folder, args.scene, os.path.join(tmp, "%s_%d" % (name, k)))
+            for name, folder, scene in builds:
+                result = run(folder, scene, os.path.join(tmp, "%s_%d" % (name, k)))
                 times[name]["whole"].append(result["whole"])
                 times[name]["coupler"].append(result["coupler"])
                 last[name] = result
@@ -92,7 +100,7 @@ def main():
     summary = []
     print("\n| build | increments | coupler wall [s] median (range) | ratio to %s | whole command [s] median (range) | ratio | answers against %s |" % (ref, ref))
     print("|---|---|---|---|---|---|---|")
-    for name, _ in builds:
+    for name, _, _ in builds:
         row = {"build": name, "increments": len(last[name]["rows"]), "rounds": args.rounds}
         cells = []
         for key in ("coupler", "whole"):

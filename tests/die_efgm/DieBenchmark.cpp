@@ -160,8 +160,50 @@ void SceneACondense(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(a.die.condense(load));
 }
 
+// The phases of scene A's die one at a time, each against the same condensed increment (the
+// others paused): the recovery of a plate answer, the commit, and one equilibrium correction
+// (condense the out-of-balance force, apply the plate's answer to it; undone between iterations).
+void SceneARecover(benchmark::State& state) {
+  SceneADie a;
+  IncrementLoad load{a.increment + 1, 1e-4, 0, 0, 1};
+  const CondensedSystem system = a.die.condense(load);
+  const Eigen::VectorXd answer = test::plateAnswer(system, 1e3);
+  for (auto _ : state) benchmark::DoNotOptimize(a.die.recover(answer));
+}
+
+void SceneACommit(benchmark::State& state) {
+  SceneADie a;
+  for (auto _ : state) {
+    state.PauseTiming();
+    IncrementLoad load{++a.increment, 1e-5, 0, 0, 1};
+    const CondensedSystem system = a.die.condense(load);
+    a.die.recover(test::plateAnswer(system, 1e3));
+    state.ResumeTiming();
+    benchmark::DoNotOptimize(a.die.commit(1.0));
+  }
+}
+
+void SceneACorrection(benchmark::State& state) {
+  SceneADie a;
+  const CondensedSystem system = a.die.condense({++a.increment, 1e-4, 0, 0, 1});
+  a.die.recover(test::plateAnswer(system, 1e3));
+  a.die.commit(1.0);
+  for (auto _ : state) {
+    const CorrectionSystem c = a.die.condenseCorrection();
+    CondensedSystem correction = system;
+    correction.g = c.g;
+    a.die.applyCorrection(test::plateAnswer(correction, 1e3));
+    state.PauseTiming();
+    a.die.revertCorrection();
+    state.ResumeTiming();
+  }
+}
+
 BENCHMARK(SceneAIncrement)->Unit(benchmark::kMillisecond);
 BENCHMARK(SceneACondense)->Unit(benchmark::kMillisecond);
+BENCHMARK(SceneARecover)->Unit(benchmark::kMillisecond);
+BENCHMARK(SceneACommit)->Unit(benchmark::kMillisecond);
+BENCHMARK(SceneACorrection)->Unit(benchmark::kMillisecond);
 
 BENCHMARK(ShapeFunctions)->Arg(24)->Arg(96)->Unit(benchmark::kMillisecond);
 BENCHMARK(Assembly)->Arg(24)->Arg(96)->Unit(benchmark::kMillisecond);
