@@ -91,7 +91,7 @@ struct OutputParameters {
   int checkpoint_every_increments = 0;  // 0: checkpoints at the end and on SIGINT/SIGTERM only
   // A checkpoint at the first increment whose commit comes T s (wall time) or more after the
   // last checkpoint (or the run's start); 0: off.
-  double checkpoint_every_seconds = 0;
+  double checkpoint_every_seconds = 60;
 };
 
 // A participant process: its role and the program the launcher starts for it.

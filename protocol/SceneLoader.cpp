@@ -119,7 +119,8 @@ void readCoupling(const SceneReader& in, const Node& root, SceneParameters& scen
     scene.output.coupling_study = in.flag(o, "coupling_study", false);
     scene.output.checkpoint_every_increments =
         in.integer(o, "checkpoint_every_increments", {0, 1e9}, 0);
-    scene.output.checkpoint_every_seconds = in.number(o, "checkpoint_every_seconds", {0, 1e9}, 0);
+    scene.output.checkpoint_every_seconds =
+        in.number(o, "checkpoint_every_seconds", {0, 1e9}, scene.output.checkpoint_every_seconds);
   }
   if (in.has(root, "numerics")) {
     const Node n = in.child(root, "numerics");

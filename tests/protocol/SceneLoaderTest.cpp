@@ -242,7 +242,7 @@ TEST(SceneLoader, CheckpointEverySecondsIsNonNegative) {
   EXPECT_EQ(parseScene(std::string(kChain) + "output { checkpoint_every_seconds: 0.5 }\n", "s")
                 .output.checkpoint_every_seconds,
             0.5);
-  EXPECT_EQ(parseScene(kChain, "s").output.checkpoint_every_seconds, 0.0);  // off by default
+  EXPECT_EQ(parseScene(kChain, "s").output.checkpoint_every_seconds, 60.0);  // the default
 }
 
 TEST(SceneLoader, MissingEndConditionIsAnError) {
