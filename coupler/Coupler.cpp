@@ -52,6 +52,7 @@ Coupler::Coupler(SceneParameters scene, CouplerOptions options)
   std::filesystem::create_directories(options_.output_folder);
   std::vector<std::string> roles;
   for (const auto& p : scene_.participants) roles.push_back(p.role);
+  paraview_ = std::make_unique<ParaViewCollection>(options_.output_folder, scene_.name);
   if (options_.restart) {
     const std::string file = options_.restart->fileOf("coupler");
     StateReader state(readStateFile(file), "coupler", file);
@@ -65,7 +66,7 @@ Coupler::Coupler(SceneParameters scene, CouplerOptions options)
       std::make_unique<HistoryWriter>(options_.output_folder + history, roles,
                                       options_.restart ? increment_ : -1, resume_from + history);
   if (options_.restart && resume_from != options_.output_folder) copyReachedOutputs();
-  paraview_ = std::make_unique<ParaViewCollection>(options_.output_folder, scene_.name);
+  if (options_.restart) paraview_->restore(restored_paraview_);
 }
 
 Coupler::~Coupler() = default;
@@ -597,6 +598,12 @@ void Coupler::saveState(StateWriter& out) const {
   out.putBool(ended_);
   out.put(merged_);
   out.put(interface_mismatch_);
+  out.putInt(static_cast<std::int64_t>(paraview_->entries().size()));
+  for (const ParaViewCollection::Entry& e : paraview_->entries()) {
+    out.put(e.time);
+    out.putInt(e.part);
+    out.put(e.file);
+  }
   out.putInt(static_cast<std::int64_t>(control_.targets().size()));
   for (const Target& t : control_.targets()) {
     out.put(t.quantity);
@@ -625,6 +632,14 @@ void Coupler::restoreState(StateReader& in) {
   const bool ended = in.getBool();
   merged_ = in.getMap();
   interface_mismatch_ = in.getMap();
+  restored_paraview_.clear();
+  for (std::int64_t n = in.getInt(), i = 0; i < n; ++i) {
+    ParaViewCollection::Entry e;
+    e.time = in.get();
+    e.part = int(in.getInt());
+    e.file = in.getString();
+    restored_paraview_.push_back(e);
+  }
   std::vector<Target> saved(static_cast<std::size_t>(in.getInt()));
   for (Target& t : saved) {
     t.quantity = in.getString();

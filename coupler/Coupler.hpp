@@ -24,6 +24,7 @@
 #include "base/StateArchive.hpp"
 #include "coupler/CheckpointStore.hpp"
 #include "coupler/OutOfBalanceMonitor.hpp"
+#include "coupler/ParaViewCollection.hpp"
 #include "coupler/ProgressLine.hpp"
 #include "coupler/RMinimumControl.hpp"
 #include "coupler/RunStatistics.hpp"
@@ -37,7 +38,6 @@ class InterfaceSystem;
 struct ContactContribution;
 struct InterfaceSolution;
 class NodeToSegmentContact;
-class ParaViewCollection;
 
 struct CouplerOptions {
   std::string run_id;
@@ -194,6 +194,7 @@ class Coupler {
   std::map<std::string, double> interface_mismatch_;  // per role, at the increment's start
   double last_r_min_ = 1;                             // of the last committed increment
   std::unique_ptr<ParaViewCollection> paraview_;
+  std::vector<ParaViewCollection::Entry> restored_paraview_;  // of the checkpoint, a restart
   std::map<std::string, double> merged_;
   OutOfBalanceMonitor out_of_balance_;
   RunStatistics statistics_;

@@ -19,7 +19,17 @@ void ParaViewCollection::add(double time, const std::vector<std::string>& roles,
     entries_.push_back({time, int(part), file});
     added = true;
   }
-  if (!added) return;
+  if (added) write();
+}
+
+void ParaViewCollection::restore(const std::vector<Entry>& entries) {
+  entries_.clear();
+  for (const Entry& e : entries)
+    if (std::filesystem::exists(folder_ + "/" + e.file)) entries_.push_back(e);
+  if (!entries_.empty()) write();
+}
+
+void ParaViewCollection::write() const {
   const std::string path = folder_ + "/" + scene_ + ".pvd";
   std::ofstream out(path);
   if (!out) throw UserError("cannot write '" + path + "'");

@@ -14,12 +14,18 @@ class ParaViewCollection {
   // Adds every <role>_<tag>.vtp that exists, at `time`, and rewrites the .pvd.
   void add(double time, const std::vector<std::string>& roles, const std::string& tag);
 
- private:
   struct Entry {
     double time;
     int part;
     std::string file;
   };
+  const std::vector<Entry>& entries() const { return entries_; }
+  // A restart: the entries of the checkpointed run whose files the folder holds, and the .pvd
+  // rewritten with them.
+  void restore(const std::vector<Entry>& entries);
+
+ private:
+  void write() const;
   std::string folder_, scene_;
   std::vector<Entry> entries_;
 };

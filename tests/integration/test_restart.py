@@ -3,7 +3,8 @@
 Each test kills one of the three processes with SIGKILL at a random increment (the coupler from
 outside, the sheet and the die half-way through writing a checkpoint file, through the test hook
 FLEXDIE_TEST_KILL_DURING_CHECKPOINT), restarts with --restart and compares history.csv (every
-non-timing column) and the profile files with an uninterrupted run: identical bytes. The
+non-timing column), the profile files and (scene A) the ParaView files and their .pvd series with
+an uninterrupted run: identical bytes. The
 refusals: a checkpoint of another scene file, of another software version, a truncated state
 file (the previous good checkpoint is used). The same on two spring chains, one of them the Python
 stand-in (tests/fixtures/spring_chain.py on the Python client), killed with SIGKILL from outside
@@ -97,6 +98,12 @@ class UninterruptedRun(unittest.TestCase):
                           if not p.endswith("history.csv"))
         self.assertTrue(profiles)
         for name in profiles:
+            self.assertTrue(filecmp.cmp(os.path.join(self.full, name), os.path.join(output, name),
+                                        shallow=False), name)
+        # With VTK output: the ParaView files and their series, the entries before the
+        # checkpoint restored from the coupler's state.
+        for name in sorted(os.path.basename(p) for pattern in ("*.vtp", "*.pvd")
+                           for p in glob.glob(os.path.join(self.full, pattern))):
             self.assertTrue(filecmp.cmp(os.path.join(self.full, name), os.path.join(output, name),
                                         shallow=False), name)
 
