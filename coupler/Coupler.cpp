@@ -598,6 +598,7 @@ void Coupler::saveState(StateWriter& out) const {
   out.putBool(ended_);
   out.put(merged_);
   out.put(interface_mismatch_);
+  out_of_balance_.saveState(out);
   out.putInt(static_cast<std::int64_t>(paraview_->entries().size()));
   for (const ParaViewCollection::Entry& e : paraview_->entries()) {
     out.put(e.time);
@@ -632,6 +633,7 @@ void Coupler::restoreState(StateReader& in) {
   const bool ended = in.getBool();
   merged_ = in.getMap();
   interface_mismatch_ = in.getMap();
+  out_of_balance_.restoreState(in);
   restored_paraview_.clear();
   for (std::int64_t n = in.getInt(), i = 0; i < n; ++i) {
     ParaViewCollection::Entry e;

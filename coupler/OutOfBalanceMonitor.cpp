@@ -30,4 +30,22 @@ std::vector<std::string> OutOfBalanceMonitor::observe(
   return issued;
 }
 
+void OutOfBalanceMonitor::saveState(StateWriter& out) const {
+  for (const std::set<std::string>* roles : {&missing_, &exceeded_}) {
+    out.putInt(static_cast<std::int64_t>(roles->size()));
+    for (const std::string& role : *roles) out.put(role);
+  }
+  out.putInt(static_cast<std::int64_t>(warnings_.size()));
+  for (const std::string& warning : warnings_) out.put(warning);
+}
+
+void OutOfBalanceMonitor::restoreState(StateReader& in) {
+  for (std::set<std::string>* roles : {&missing_, &exceeded_}) {
+    roles->clear();
+    for (std::int64_t n = in.getInt(), i = 0; i < n; ++i) roles->insert(in.getString());
+  }
+  warnings_.clear();
+  for (std::int64_t n = in.getInt(), i = 0; i < n; ++i) warnings_.push_back(in.getString());
+}
+
 }  // namespace flexdie

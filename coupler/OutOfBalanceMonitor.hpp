@@ -6,6 +6,8 @@
 // stops belong to the step control and the numerical breakdown checks.
 #pragma once
 
+#include "base/StateArchive.hpp"
+
 #include <map>
 #include <set>
 #include <string>
@@ -26,6 +28,11 @@ class OutOfBalanceMonitor {
   std::vector<std::string> observe(long increment, const std::string& role,
                                    const std::map<std::string, double>& summary);
   const std::vector<std::string>& warnings() const { return warnings_; }
+
+  // The monitor's state (which roles were named, the warnings so far) for a checkpoint: a
+  // restarted run names no role twice and its run.json lists the warnings before the restart.
+  void saveState(StateWriter& out) const;
+  void restoreState(StateReader& in);
 
  private:
   std::set<std::string> missing_, exceeded_;  // roles warned about

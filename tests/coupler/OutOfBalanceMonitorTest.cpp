@@ -27,3 +27,24 @@ TEST(OutOfBalanceMonitor, ANonFiniteResidualIsAboveTheBound) {
   OutOfBalanceMonitor monitor;
   EXPECT_EQ(monitor.observe(3, "die", {{"residual_norm", std::nan("")}}).size(), 1u);
 }
+
+// A checkpoint keeps the monitor: restored, it names no role a second time and lists the
+// warnings issued before (run.json of a restarted run); its state written again is the same.
+TEST(OutOfBalanceMonitor, RestoredMonitorNamesNoRoleTwice) {
+  OutOfBalanceMonitor monitor;
+  monitor.observe(7, "die", {{"residual_norm", 0.071}});
+  monitor.observe(8, "sheet", {{"h", 1.0}});
+  StateWriter saved("coupler");
+  monitor.saveState(saved);
+  StateReader reader(saved.bytes(), "coupler", "test");
+  OutOfBalanceMonitor restored;
+  restored.restoreState(reader);
+  reader.finish();
+  EXPECT_EQ(restored.warnings(), monitor.warnings());
+  EXPECT_TRUE(restored.observe(9, "die", {{"residual_norm", 0.3}}).empty());
+  EXPECT_TRUE(restored.observe(9, "sheet", {}).empty());
+  EXPECT_EQ(restored.observe(9, "third", {}).size(), 1u);
+  StateWriter again("coupler");
+  monitor.saveState(again);
+  EXPECT_EQ(again.bytes(), saved.bytes());
+}
