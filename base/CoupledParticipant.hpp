@@ -63,7 +63,8 @@ struct IncrementLoad {
                                   // (e.g. pole rise for a volume/rise-controlled bulge) [mm]
   // The residual-force correction adds R / residual_step_fraction (R: the participant's own
   // out-of-balance force at the committed state) to the trial right-hand side; set by the
-  // coupler, in [0.02, 1] (base/ResidualForceCorrection.hpp).
+  // coupler, in [0.02, 1] (base/ResidualForceCorrection.hpp; the floor 0.02 or the scene's
+  // numerics.residual_step_fraction_floor).
   double residual_step_fraction = 1;
 };
 

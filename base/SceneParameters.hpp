@@ -81,6 +81,12 @@ struct NumericsParameters {
   // correction enters the next increment's right-hand side only); docs/validation-coupled.md,
   // "Equilibrium iterations".
   int equilibrium_iterations = 0;
+  // r6 (coupler/OutOfBalanceStepLimit): the next trial limited to r_last sqrt(tol / R_last), R the
+  // largest residual norm the last step left, so that the next leaves about tol; 0 = no limit.
+  double residual_tolerance = 0;
+  // The residual-force correction's divisor r_est (base/ResidualForceCorrection.hpp): the last
+  // r_min clamped to [residual_step_fraction_floor, 1].
+  double residual_step_fraction_floor = 0.02;
 };
 
 struct OutputParameters {

@@ -12,6 +12,7 @@ add_library(flexdie_coupling
   LocalParticipant.cpp
   NodeToSegmentContact.cpp
   OutOfBalanceMonitor.cpp
+  OutOfBalanceStepLimit.cpp
   ParaViewCollection.cpp
   PenaltyCoulombLaw.cpp
   ProgressLine.cpp

@@ -39,6 +39,7 @@ Coupler::Coupler(SceneParameters scene, CouplerOptions options)
       statistics_(scene_.participants.size()),
       progress_(options_.progress, scene_.name),
       control_(targetsOf(scene_)),
+      residual_limit_(scene_.numerics.residual_tolerance),
       checkpoints_(options_.output_folder, options_.scene_digest) {
   if (!scene_.contacts.empty()) contact_ = std::make_unique<NodeToSegmentContact>(scene_);
   std::filesystem::create_directories(options_.output_folder);
@@ -91,6 +92,10 @@ long Coupler::run() {
   return increment_;
 }
 
+double Coupler::residualStepFraction() const {
+  return flexdie::residualStepFraction(last_r_min_, scene_.numerics.residual_step_fraction_floor);
+}
+
 IncrementLoad Coupler::trialLoad(long increment) const {
   IncrementLoad load;
   load.increment = increment;
@@ -106,7 +111,7 @@ IncrementLoad Coupler::trialLoad(long increment) const {
       load.control_increment = trial;
       break;
   }
-  load.residual_step_fraction = residualStepFraction(last_r_min_);
+  load.residual_step_fraction = residualStepFraction();
   return load;
 }
 
@@ -116,8 +121,7 @@ void Coupler::step(bool& ends) {
   const auto solve_start = std::chrono::steady_clock::now();
   if (contact_ && !interface_forces_)
     interface_forces_ = std::make_unique<InterfaceForceCorrection>(peers_.size());
-  const InterfaceMismatch mismatch =
-      addInterfaceMismatch(blocks, residualStepFraction(last_r_min_), true);
+  const InterfaceMismatch mismatch = addInterfaceMismatch(blocks, residualStepFraction(), true);
   const InterfaceSystem system(peerRoles(), std::move(blocks));
   const ContactContribution ties = linearTies(system, scene_.ties);
   if (contact_) contact_->prepare(system);
@@ -149,7 +153,7 @@ void Coupler::step(bool& ends) {
                     (!goes_on || (every > 0 && increment_ % every == 0));
   std::optional<IncrementLoad> next;
   if (goes_on) next = trialLoad(increment_ + 1);
-  if (contact_) contact_->commit(decision.r_min);
+  if (contact_) contact_->commit(decision.r_min, residualStepFraction());
   addGivenForces(system, solution, mismatch.own_g, decision.r_min);
   const std::vector<Eigen::VectorXd> contact_forces = contactForcesOf(system);
   takeContactForces(contact_forces);
@@ -163,6 +167,14 @@ void Coupler::step(bool& ends) {
   mergeSummaries(committed);
   recordIncrement(decision, iterate ? &iteration : nullptr, since(increment_start), solve_s, system,
                   solution);
+  // r6's reference: a step set by a rate limit (r2, r3, r6 or the trial itself), not by an event
+  // (a point yielding, touching, separating or starting to slip, a landing on a reported
+  // value): an event's step is as short as the event is near and says little of the next.
+  const std::string& kind = decision.controlling_kind;
+  const auto residual = merged_.find("residual_norm");
+  if (residual != merged_.end() && decision.output_tags.empty() &&
+      (kind == "r2" || kind == "r3" || kind == "r6" || kind == "trial"))
+    residual_limit_.observe(decision.r_min, residual->second);
   progress_.show(increment_, merged_, decision, statistics_.elapsed(), ends);
   checkPenetration();
   ended_ = ends;
@@ -219,6 +231,9 @@ StepDecision Coupler::decide(std::vector<LimitCandidate> limits,
                              const std::map<std::string, double>& increments, bool& ends) {
   if (contact_)
     for (const auto& l : contact_->limits()) limits.push_back(l);
+  double r_others = 1;
+  for (const auto& l : limits) r_others = std::min(r_others, l.value);
+  if (const auto r6 = residual_limit_.limit(r_others)) limits.push_back(*r6);
   StepDecision decision = control_.decide(limits, merged_, increments);
   if (decision.r_min < scene_.numerics.min_step_fraction) {
     throw NumericalBreakdown(
@@ -569,12 +584,15 @@ void Coupler::writeCheckpoint(const std::vector<CommittedAnswer>& committed) {
 }
 
 // What the next increments use of the past: the load and control state, the contact's and the
-// interface forces' states, the equilibrium back-off, the last summary (r_out's current values).
+// interface forces' states, the equilibrium back-off, r6's reference, the last summary (r_out's
+// current values).
 void Coupler::saveState(StateWriter& out) const {
   out.putInt(increment_);
   out.put(last_r_min_);
   out.putInt(failed_iterations_);
   out.putInt(iterate_from_);
+  out.put(residual_limit_.stepObserved());
+  out.put(residual_limit_.residualObserved());
   out.putBool(ended_);
   out.put(merged_);
   out.put(interface_mismatch_);
@@ -597,6 +615,8 @@ void Coupler::restoreState(StateReader& in) {
   last_r_min_ = in.get();
   failed_iterations_ = int(in.getInt());
   iterate_from_ = in.getInt();
+  const double r6_step = in.get();
+  residual_limit_.observe(r6_step, in.get());
   ended_ = in.getBool();
   merged_ = in.getMap();
   interface_mismatch_ = in.getMap();

@@ -23,6 +23,7 @@
 #include "base/StateArchive.hpp"
 #include "coupler/CheckpointStore.hpp"
 #include "coupler/OutOfBalanceMonitor.hpp"
+#include "coupler/OutOfBalanceStepLimit.hpp"
 #include "coupler/ProgressLine.hpp"
 #include "coupler/RMinimumControl.hpp"
 #include "coupler/RunStatistics.hpp"
@@ -151,7 +152,10 @@ class Coupler {
                       const std::vector<Eigen::VectorXd>& own_g, double r);
   // The contact's total forces of every participant into the InterfaceForceCorrection.
   void takeContactForces(const std::vector<Eigen::VectorXd>& contact_forces);
-  // The trial load of `increment`, with the residual step fraction of last_r_min_.
+  // r_est of the next trial (base/ResidualForceCorrection.hpp): last_r_min_ clamped to
+  // [numerics.residual_step_fraction_floor, 1].
+  double residualStepFraction() const;
+  // The trial load of `increment`, with the residual step fraction residualStepFraction().
   IncrementLoad trialLoad(long increment) const;
   std::vector<std::string> peerRoles() const;  // in peers_ order
   // The contact's total forces on each participant's points, in peers_ order (each empty without
@@ -183,6 +187,7 @@ class Coupler {
   ProgressLine progress_;
   long increment_ = 0;
   RMinimumControl control_;
+  OutOfBalanceStepLimit residual_limit_;  // r6
   CheckpointStore checkpoints_;
   bool checkpoint_due_ = false;  // this increment ends with a checkpoint
   bool ended_ = false;           // the end condition is reached (a restart from the last one)

@@ -329,8 +329,8 @@ std::vector<LimitCandidate> NodeToSegmentContact::limits() const {
   return out;
 }
 
-void NodeToSegmentContact::commit(double r) {
-  last_r_min_ = r;
+void NodeToSegmentContact::commit(double r, double residual_step_fraction) {
+  residual_step_fraction_ = residual_step_fraction;
   for (auto& c : points_) {
     if (active(c)) {
       law(c).land(c, r);
@@ -425,7 +425,7 @@ std::map<std::string, double> NodeToSegmentContact::summary() const {
 }
 
 void NodeToSegmentContact::saveState(StateWriter& out) const {
-  out.put(last_r_min_);
+  out.put(residual_step_fraction_);
   out.putInt(static_cast<std::int64_t>(points_.size()));
   for (const ContactPoint& c : points_) {
     out.putInt(static_cast<std::int64_t>(c.state));
@@ -446,7 +446,7 @@ void NodeToSegmentContact::saveState(StateWriter& out) const {
 }
 
 void NodeToSegmentContact::restoreState(StateReader& in) {
-  last_r_min_ = in.get();
+  residual_step_fraction_ = in.get();
   std::vector<ContactPoint> points(static_cast<std::size_t>(in.getInt()));
   for (ContactPoint& c : points) {
     c.state = static_cast<ContactState>(in.getInt());

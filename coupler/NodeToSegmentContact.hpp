@@ -85,7 +85,9 @@ class NodeToSegmentContact {
   // states due at r = 0 and returns how many switched (the caller solves again if > 0).
   int evaluate(const Eigen::VectorXd& d);
   std::vector<LimitCandidate> limits() const;
-  void commit(double r_min);
+  // `residual_step_fraction`: the divisor of the gap term in the next increment
+  // (base/ResidualForceCorrection.hpp: the coupler's r_est).
+  void commit(double r_min, double residual_step_fraction);
   // Equilibrium iteration (Coupler): the active points re-projected onto the current interface
   // (states and penalties held, a point off its master's end freed); contribution() then
   // carries each one's whole gap (divisor 1), and commitCorrection(d) applies the solved
@@ -150,13 +152,11 @@ class NodeToSegmentContact {
   double normal_factor_, tangential_factor_;
   bool set_up_ = false;
   std::optional<std::vector<ContactPoint>> restored_;  // restoreState(), until prepare()
-  double last_r_min_ = 1;                              // of the last committed increment
+  double residual_step_fraction_ = 1;                  // the gap term's divisor, set at each commit
   bool correcting_ = false;  // between prepareCorrection and commitCorrection
   // The gap term is a correction like the participants' out-of-balance forces
   // (base/ResidualForceCorrection.hpp); in the equilibrium iteration it is applied in full.
-  double residualStepFraction() const {
-    return correcting_ ? 1.0 : flexdie::residualStepFraction(last_r_min_);
-  }
+  double residualStepFraction() const { return correcting_ ? 1.0 : residual_step_fraction_; }
   ContactStatistics statistics_;
 };
 

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "base/Error.hpp"
+#include "base/ResidualForceCorrection.hpp"
 #include "protocol/SceneReader.hpp"
 
 namespace flexdie {
@@ -135,6 +136,10 @@ void readCoupling(const SceneReader& in, const Node& root, SceneParameters& scen
     num.reply_timeout_s = in.number(n, "reply_timeout_s", {0, kInf}, num.reply_timeout_s);
     num.equilibrium_iterations =
         in.integer(n, "equilibrium_iterations", {0, 10}, num.equilibrium_iterations);
+    num.residual_tolerance = in.number(n, "residual_tolerance", {0, 1.0}, num.residual_tolerance);
+    num.residual_step_fraction_floor =
+        in.number(n, "residual_step_fraction_floor", {kResidualStepFractionFloor, 1.0},
+                  num.residual_step_fraction_floor);
   }
 }
 

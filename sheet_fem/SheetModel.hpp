@@ -11,7 +11,7 @@
 // with R = p f_hat + F_c - f_int the out-of-balance force of the committed state (residual-force
 // correction), F_c the interface forces accumulated from the coupler's answers (f_c = S x - g
 // per increment; the coupler corrects their lag behind the contact), r_est the last committed
-// r_min clamped to [0.02, 1] (the coupler scales the whole trial by r_min, so R / r_est removes
+// r_min clamped to [floor, 1] (the coupler scales the whole trial by r_min, so R / r_est removes
 // about all of R when r_min repeats), e_h the pole's u_z and s a stiffness scale. Interface DOFs:
 // u_r, u_z, rotation of every node when a face can touch (bottom_face_contact / top_face_contact),
 // except fixed/prescribed DOFs and, under pole-rise control, the pole's u_z (the control itself;

@@ -1,5 +1,6 @@
 add_executable(test_coupler InterfaceSystemTest.cpp LinearTieTest.cpp LocalParticipantTest.cpp
                             NodeToSegmentContactTest.cpp OutOfBalanceMonitorTest.cpp
+                            OutOfBalanceStepLimitTest.cpp
                             PenaltyCoulombLawTest.cpp ProcessLauncherTest.cpp
                             RigidToolSurfaceTest.cpp RMinimumControlTest.cpp)
 target_link_libraries(test_coupler PRIVATE flexdie::coupler flexdie::fixtures flexdie::warnings

@@ -57,7 +57,7 @@ Step increment(NodeToSegmentContact& contact, const InterfaceSystem& system) {
   }
   for (const auto& l : contact.limits())
     if (l.value < step.r_min) step.r_min = l.value, step.limit = l.kind + " " + l.where;
-  contact.commit(step.r_min);
+  contact.commit(step.r_min, residualStepFraction(step.r_min));
   return step;
 }
 

@@ -27,6 +27,7 @@ SCENE = os.path.join(os.environ["FLEXDIE_SOURCE"], "tests", "integration", "scen
                      "restart_scene_a.textproto")
 COUPLER = os.path.join(BIN, "flexdie-coupler")
 CHAINS = os.path.join(os.path.dirname(SCENE), "restart_chains.textproto")
+R6_SCENE = os.path.join(os.path.dirname(SCENE), "restart_scene_a_r6.textproto")
 EVERY = 10  # the scenes' output.checkpoint_every_increments
 
 
@@ -56,6 +57,25 @@ def killed_after(output, rows, kill, scene=SCENE):
                     break
         time.sleep(0.002)
     return p.wait(timeout=60)
+
+
+def wait_for_orphans(output, timeout=20):
+    """After the coupler was killed: waits until the participants it launched (participants.pid)
+    have noticed that it is gone and stopped, so that none of them can answer the restart's
+    coupler; a fixed wait lets one that is still mid-increment through."""
+    with open(os.path.join(output, "participants.pid")) as f:
+        pids = [int(pid) for _, pid in (line.split() for line in f if line.strip())]
+
+    def alive(pid):
+        try:
+            os.kill(pid, 0)
+        except ProcessLookupError:
+            return False
+        return True
+
+    deadline = time.monotonic() + timeout
+    while any(alive(pid) for pid in pids) and time.monotonic() < deadline:
+        time.sleep(0.02)
 
 
 def physical_rows(path):
@@ -130,13 +150,13 @@ class Restart(UninterruptedRun):
         stop_at = self.random.randint(3 * EVERY, self.increments - 2 * EVERY)
         killed_after(output, stop_at, lambda p: p.send_signal(signal.SIGKILL))
         # The orphaned participants notice the coupler is gone and stop.
-        time.sleep(0.5)
+        wait_for_orphans(output)
         self.restartAndCompare(output)
 
     def test_restart_without_a_folder_goes_on_in_the_run_folder(self):
         output = os.path.join(self.tmp, "bare_restart")
         killed_after(output, 3 * EVERY + 1, lambda p: p.send_signal(signal.SIGKILL))
-        time.sleep(0.5)
+        wait_for_orphans(output)
         self.restartAndCompare(output, bare=True)
 
     def test_refusals(self):
@@ -171,6 +191,29 @@ class Restart(UninterruptedRun):
         done = restart(output)
         self.assertEqual(done.returncode, 0, done.stderr)
         self.assertIn("restarting from the checkpoint of increment %d" % latest, done.stderr)
+
+
+class OutOfBalanceStepLimitRestart(UninterruptedRun):
+    """restart_scene_a_r6: the out-of-balance step limit r6 sets some increments, from the
+    coupler's saved reference step and residual after a restart as in the uninterrupted run."""
+    scene = R6_SCENE
+
+    def r6Increments(self):
+        with open(os.path.join(self.full, "history.csv")) as f:
+            return [int(row["increment"]) for row in csv.DictReader(f)
+                    if row["limit"].startswith("r6 (coupler")]
+
+    def test_r6_sets_increments(self):
+        self.assertGreaterEqual(len(self.r6Increments()), 5)
+
+    def test_coupler_killed_a_few_increments_before_r6_sets_one(self):
+        # Killed once history.csv has the row of the third increment before the first that r6
+        # sets after increment 3 x EVERY: the restart replays that one from the checkpoint before.
+        first = min(k for k in self.r6Increments() if k > 3 * EVERY)
+        output = os.path.join(self.tmp, "r6_kill9")
+        killed_after(output, first - 2, lambda p: p.send_signal(signal.SIGKILL), scene=self.scene)
+        wait_for_orphans(output)
+        self.restartAndCompare(output)
 
 
 class PythonParticipantRestart(UninterruptedRun):
