@@ -6,6 +6,8 @@
 
 #include <chrono>
 #include <cstring>
+#include <fstream>
+#include <sstream>
 #include <thread>
 
 #include "base/Error.hpp"
@@ -129,6 +131,47 @@ std::map<std::string, pid_t> ProcessLauncher::pids() const {
   std::map<std::string, pid_t> out;
   for (const auto& [role, child] : children_) out[role] = child.pid;
   return out;
+}
+
+namespace {
+
+// The NUL-separated command line of a running process, empty when there is none.
+std::string commandLineOf(pid_t pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/cmdline", std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+bool connectedTo(pid_t pid, const std::string& endpoint) {
+  const std::string command = commandLineOf(pid);
+  const std::string wanted = std::string("--connect") + '\0' + endpoint + '\0';
+  return command.find(wanted) != std::string::npos;
+}
+
+}  // namespace
+
+std::vector<std::string> ProcessLauncher::stopLeftovers(const std::string& pid_file,
+                                                        const std::string& endpoint,
+                                                        double grace_s) {
+  std::vector<std::pair<std::string, pid_t>> running;
+  std::ifstream in(pid_file);
+  std::string role;
+  long pid = 0;
+  while (in >> role >> pid)
+    if (pid > 1 && pid != long(getpid()) && connectedTo(pid_t(pid), endpoint)) {
+      kill(pid_t(pid), SIGTERM);
+      running.emplace_back(role, pid_t(pid));
+    }
+  std::vector<std::string> stopped;
+  for (const auto& [who, p] : running) {
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(grace_s);
+    while (connectedTo(p, endpoint) && std::chrono::steady_clock::now() < deadline)
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    if (connectedTo(p, endpoint)) kill(p, SIGKILL);
+    stopped.push_back(who + " (pid " + std::to_string(p) + ")");
+  }
+  return stopped;
 }
 
 }  // namespace flexdie

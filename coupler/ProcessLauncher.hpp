@@ -28,6 +28,14 @@ class ProcessLauncher {
   void terminateAll(double grace_s);
   std::map<std::string, pid_t> pids() const;
 
+  // The participants an earlier run launched into the same folder (its participants.pid: "role
+  // pid" lines) that still run, connected to `endpoint` (their command line says so), stopped:
+  // SIGTERM, SIGKILL after grace_s. A killed coupler leaves them for up to the heartbeat's
+  // timeout, and a new coupler on the same ipc:// endpoint would keep them alive, holding their
+  // routing ids against the new run's participants. Returns "role (pid N)" of each one stopped.
+  static std::vector<std::string> stopLeftovers(const std::string& pid_file,
+                                                const std::string& endpoint, double grace_s);
+
  private:
   struct Child {
     pid_t pid = -1;

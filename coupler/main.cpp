@@ -242,8 +242,16 @@ int main(int argc, char** argv) {
             ? secondsOption("handshake-timeout", options.at("handshake-timeout"))
             : scene.numerics.handshake_timeout_s;
 
-    hub = std::make_unique<ZmqRouterHub>(options.count("endpoint") ? options.at("endpoint")
-                                                                   : defaultEndpoint(folder));
+    const std::string endpoint =
+        options.count("endpoint") ? options.at("endpoint") : defaultEndpoint(folder);
+    // Before the endpoint is bound: participants of an earlier run into this folder that still
+    // run would connect to it and keep the routing ids of their roles.
+    if (options.count("launch"))
+      for (const std::string& stopped :
+           ProcessLauncher::stopLeftovers(folder + "/participants.pid", endpoint, 5.0))
+        std::cerr << "flexdie-coupler: stopped participant " << stopped
+                  << ", left running by an earlier run into " << folder << std::endl;
+    hub = std::make_unique<ZmqRouterHub>(endpoint);
     CouplerOptions coupler_options;
     coupler_options.run_id = options.count("run-id") ? options.at("run-id") : drawRunToken();
     coupler_options.output_folder = folder;

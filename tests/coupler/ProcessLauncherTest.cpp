@@ -3,7 +3,13 @@
 // launcher promises is missing or overridden.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
+#include <chrono>
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <thread>
 
 #include "coupler/ProcessLauncher.hpp"
 
@@ -36,6 +42,39 @@ TEST(ProcessLauncher, ParticipantsRunWithOneOpenMpThreadByDefault) {
     setenv("OMP_THREAD_LIMIT", before.c_str(), 1);
   else
     unsetenv("OMP_THREAD_LIMIT");
+}
+
+}  // namespace
+}  // namespace flexdie
+
+namespace flexdie {
+namespace {
+
+// Participants left by an earlier run into the folder (its participants.pid) that still run and
+// connect to the endpoint are stopped and named; one of another endpoint, and a pid that no
+// longer runs, are left alone.
+TEST(ProcessLauncher, StopsTheParticipantsAnEarlierRunLeft) {
+  const std::string folder =
+      ::testing::TempDir() + "/flexdie_leftovers_" + std::to_string(getpid());
+  std::filesystem::create_directories(folder);
+  const std::string mine = "ipc://" + folder + "/coupler.ipc";
+  ProcessLauncher earlier;  // stand-ins: a shell that sleeps, with a participant's arguments
+  earlier.launch("sheet", {"/bin/sh", "-c", "sleep 30", "sh", "--connect", mine});
+  earlier.launch("other", {"/bin/sh", "-c", "sleep 30", "sh", "--connect", "ipc:///elsewhere"});
+  {
+    std::ofstream pids(folder + "/participants.pid");
+    for (const auto& [role, pid] : earlier.pids()) pids << role << ' ' << pid << '\n';
+    pids << "die 999999999\n";  // gone
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));  // both have exec'd their shell
+  const std::vector<std::string> stopped =
+      ProcessLauncher::stopLeftovers(folder + "/participants.pid", mine, 5.0);
+  ASSERT_EQ(stopped.size(), 1u);
+  EXPECT_EQ(stopped[0], "sheet (pid " + std::to_string(earlier.pids().at("sheet")) + ")");
+  EXPECT_NE(earlier.failureOf("sheet"), "");  // it no longer runs
+  EXPECT_EQ(earlier.failureOf("other"), "");  // still running
+  earlier.terminateAll(1.0);
+  std::filesystem::remove_all(folder);
 }
 
 }  // namespace

@@ -172,6 +172,14 @@ class Restart(KilledWhileWriting, UninterruptedRun):
         wait_for_orphans(output)
         self.restartAndCompare(output)
 
+    def test_restart_at_once_after_the_coupler_is_killed(self):
+        # No wait: the killed run's participants may still run and would connect to the new
+        # coupler's endpoint with their roles' routing ids; the launcher stops those first
+        # (ProcessLauncher::stopLeftovers, whose unit test makes it deterministic).
+        output = os.path.join(self.tmp, "restart_at_once")
+        killed_after(output, 3 * EVERY + 1, lambda p: p.send_signal(signal.SIGKILL))
+        self.restartAndCompare(output)
+
     def test_restart_in_place_from_a_named_checkpoint(self):
         # --restart RUN/checkpoint/<k> with the last two kept, k and the end N: the run goes on
         # from k in RUN, the end's checkpoint written anew.
