@@ -86,20 +86,20 @@ DieParameters readDie(const SceneReader& in, const Node& node) {
   return d;
 }
 
-DieParameters readDieOf(const ParsedScene& scene, const std::string& role) {
+}  // namespace
+
+DieParameters readDieBlock(const ParsedScene& scene, const std::string& role) {
   const SceneReader in(scene.file);
   return readDie(in, in.body(scene, role, extensionOf(die::Die::descriptor(), "die")));
 }
 
-}  // namespace
-
 DieParameters readDieBlock(const std::string& scene_file, const std::string& role) {
-  return readDieOf(*readSceneFile(scene_file), role);
+  return readDieBlock(*readSceneFile(scene_file), role);
 }
 
 DieParameters parseDieBlock(const std::string& text, const std::string& source_name,
                             const std::string& role) {
-  return readDieOf(*parseSceneText(text, source_name), role);
+  return readDieBlock(*parseSceneText(text, source_name), role);
 }
 
 }  // namespace flexdie

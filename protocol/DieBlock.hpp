@@ -10,8 +10,15 @@
 
 namespace flexdie {
 
+namespace scene_reader {
+struct ParsedScene;
+}
+
 DieParameters readDieBlock(const std::string& scene_file, const std::string& role);
 DieParameters parseDieBlock(const std::string& text, const std::string& source_name,
                             const std::string& role);
+// The same from a scene already parsed with the bodies this program links
+// (scene_reader::parseSceneText).
+DieParameters readDieBlock(const scene_reader::ParsedScene& scene, const std::string& role);
 
 }  // namespace flexdie

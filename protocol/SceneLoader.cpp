@@ -1,7 +1,7 @@
 #include "protocol/SceneLoader.hpp"
 
+#include <algorithm>
 #include <fstream>
-#include <regex>
 #include <set>
 #include <sstream>
 
@@ -13,6 +13,14 @@ namespace flexdie {
 namespace {
 
 using namespace scene_reader;
+
+// A scene's or a role's name: one or more of a-z, 0-9 and _ (the pattern [a-z0-9_]+ the errors
+// quote).
+bool isName(const std::string& name) {
+  return !name.empty() && std::all_of(name.begin(), name.end(), [](char c) {
+    return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_';
+  });
+}
 
 RigidToolParameters readRigidTool(const SceneReader& in, const Node& node) {
   RigidToolParameters t;
@@ -51,7 +59,7 @@ std::vector<ParticipantLaunch> readParticipants(const SceneReader& in, const Nod
     const Node p = in.child(root, "participant", i);
     ParticipantLaunch launch;
     launch.role = in.text(p, "role");
-    if (!std::regex_match(launch.role, std::regex("[a-z0-9_]+")))
+    if (!isName(launch.role))
       in.fail(in.where(p, "role"), p.path + ".role '" + launch.role + "' must match [a-z0-9_]+");
     if (!roles.insert(launch.role).second)
       in.fail(in.where(p, "role"), "role '" + launch.role + "' is used twice");
@@ -154,7 +162,7 @@ SceneParameters parseScene(const std::string& text, const std::string& source_na
   SceneParameters scene;
   scene.source_file = source_name;
   scene.name = in.text(root, "name");
-  if (!std::regex_match(scene.name, std::regex("[a-z0-9_]+")))
+  if (!isName(scene.name))
     in.fail(in.where(root, "name"), "name '" + scene.name + "' must match [a-z0-9_]+");
   scene.description = in.text(root, "description", "");
   scene.participants = readParticipants(in, root);

@@ -60,7 +60,9 @@ SheetParameters readSheet(const SceneReader& in, const Node& node) {
   return s;
 }
 
-SheetParameters readSheetOf(const ParsedScene& scene, const std::string& role) {
+}  // namespace
+
+SheetParameters readSheetBlock(const ParsedScene& scene, const std::string& role) {
   const SceneReader in(scene.file);
   SheetParameters s =
       readSheet(in, in.body(scene, role, extensionOf(sheet::Sheet::descriptor(), "sheet")));
@@ -74,15 +76,13 @@ SheetParameters readSheetOf(const ParsedScene& scene, const std::string& role) {
   return s;
 }
 
-}  // namespace
-
 SheetParameters readSheetBlock(const std::string& scene_file, const std::string& role) {
-  return readSheetOf(*readSceneFile(scene_file), role);
+  return readSheetBlock(*readSceneFile(scene_file), role);
 }
 
 SheetParameters parseSheetBlock(const std::string& text, const std::string& source_name,
                                 const std::string& role) {
-  return readSheetOf(*parseSceneText(text, source_name), role);
+  return readSheetBlock(*parseSceneText(text, source_name), role);
 }
 
 }  // namespace flexdie

@@ -12,8 +12,15 @@
 
 namespace flexdie {
 
+namespace scene_reader {
+struct ParsedScene;
+}
+
 SheetParameters readSheetBlock(const std::string& scene_file, const std::string& role);
 SheetParameters parseSheetBlock(const std::string& text, const std::string& source_name,
                                 const std::string& role);
+// The same from a scene already parsed with the bodies this program links
+// (scene_reader::parseSceneText).
+SheetParameters readSheetBlock(const scene_reader::ParsedScene& scene, const std::string& role);
 
 }  // namespace flexdie

@@ -25,21 +25,21 @@ SpringChainParameters readSpringChain(const SceneReader& in, const Node& node) {
   return c;
 }
 
-SpringChainParameters readSpringChainOf(const ParsedScene& scene, const std::string& role) {
+}  // namespace
+
+SpringChainParameters readSpringChainBlock(const ParsedScene& scene, const std::string& role) {
   const SceneReader in(scene.file);
   return readSpringChain(
       in, in.body(scene, role, extensionOf(stand_in::SpringChain::descriptor(), "spring_chain")));
 }
 
-}  // namespace
-
 SpringChainParameters readSpringChainBlock(const std::string& scene_file, const std::string& role) {
-  return readSpringChainOf(*readSceneFile(scene_file), role);
+  return readSpringChainBlock(*readSceneFile(scene_file), role);
 }
 
 SpringChainParameters parseSpringChainBlock(const std::string& text, const std::string& source_name,
                                             const std::string& role) {
-  return readSpringChainOf(*parseSceneText(text, source_name), role);
+  return readSpringChainBlock(*parseSceneText(text, source_name), role);
 }
 
 }  // namespace flexdie

@@ -11,8 +11,16 @@
 
 namespace flexdie {
 
+namespace scene_reader {
+struct ParsedScene;
+}
+
 SpringChainParameters readSpringChainBlock(const std::string& scene_file, const std::string& role);
 SpringChainParameters parseSpringChainBlock(const std::string& text, const std::string& source_name,
                                             const std::string& role);
+// The same from a scene already parsed with the bodies this program links
+// (scene_reader::parseSceneText).
+SpringChainParameters readSpringChainBlock(const scene_reader::ParsedScene& scene,
+                                           const std::string& role);
 
 }  // namespace flexdie

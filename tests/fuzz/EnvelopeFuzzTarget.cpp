@@ -48,10 +48,12 @@ void convert(const wire::Envelope& e) {
 }  // namespace
 
 void fuzzEnvelope(const std::uint8_t* data, std::size_t size) {
+  wire::Envelope e;  // decoded once, for the first shape whose size limit the bytes pass
+  bool decoded = false;
   for (const PeerShape& shape : {PeerShape{}, PeerShape{2, 3, true}}) {
     if (size > messageSizeLimit(shape)) continue;
-    wire::Envelope e;
-    if (!e.ParseFromArray(data, static_cast<int>(size))) return;
+    if (!decoded && !e.ParseFromArray(data, static_cast<int>(size))) return;
+    decoded = true;
     try {
       checkEnvelope(e, "", shape);
       if (shape.known) convert(e);

@@ -17,6 +17,7 @@ void fuzzScene(const std::uint8_t* data, std::size_t size) {
     (void)parseScene(text, source);
   } catch (const UserError&) {  // a named error: the expected outcome for a bad file
   }
+  // Parsed once, as parseSheetBlock(text, ...) and the other body readers would each parse it.
   std::unique_ptr<scene_reader::ParsedScene> parsed;
   try {
     parsed = scene_reader::parseSceneText(text, source);
@@ -26,15 +27,15 @@ void fuzzScene(const std::uint8_t* data, std::size_t size) {
   for (const auto& participant : parsed->message.participant()) {
     const std::string& role = participant.role();
     try {
-      (void)parseSheetBlock(text, source, role);
+      (void)readSheetBlock(*parsed, role);
     } catch (const UserError&) {
     }
     try {
-      (void)parseDieBlock(text, source, role);
+      (void)readDieBlock(*parsed, role);
     } catch (const UserError&) {
     }
     try {
-      (void)parseSpringChainBlock(text, source, role);
+      (void)readSpringChainBlock(*parsed, role);
     } catch (const UserError&) {
     }
   }

@@ -4,6 +4,7 @@
   three processes, shows the progress line and writes out/<scene>/.
 - The coupler without --launch waits for participants started by hand over tcp://, as on
   other hosts; the result is the same as the launched ipc:// run, to the last digit.
+- `./flexdie fuzz` refuses a SECONDS or a --runs N that is not a whole number before it builds.
 """
 import csv
 import json
@@ -66,6 +67,14 @@ class FlexdieRun(unittest.TestCase):
                              capture_output=True, text=True, timeout=30, env=env)
         self.assertEqual(run.returncode, 2)
         self.assertIn("no scene file 'no/such.textproto'", run.stderr)
+
+    def test_fuzz_refuses_what_is_not_a_whole_number_before_building(self):
+        env = dict(os.environ, FLEXDIE_SKIP_SETUP="1", FLEXDIE_FUZZ_BUILD_DIR="/nonexistent")
+        for args in (["1e7"], ["--runs", "1e7"], ["--runs"], ["--runs", "0"], ["60", "70"]):
+            run = subprocess.run([os.path.join(SOURCE, "flexdie"), "fuzz", *args],
+                                 capture_output=True, text=True, timeout=30, env=env)
+            self.assertEqual(run.returncode, 2, args)
+            self.assertIn("usage: ./flexdie fuzz [SECONDS] [--runs N]", run.stderr, args)
 
 
 class DistributedMode(unittest.TestCase):

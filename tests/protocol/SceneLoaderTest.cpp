@@ -86,6 +86,32 @@ TEST(SceneLoader, EverySceneFileOfTheTreeParses) {
   EXPECT_GE(bodies, 35);
 }
 
+// A body read from a scene parsed once (the fuzz harness reads all three bodies so) is the one
+// read from the file or the text: the same parse and the same reader, so the same numbers to the
+// last bit, and the same error.
+TEST(SceneLoader, ABodyFromTheParsedSceneIsTheBodyFromTheFile) {
+  const auto parsed = scene_reader::readSceneFile(sceneA());
+  const SheetParameters sheet = readSheetBlock(*parsed, "sheet");
+  const SheetParameters sheet_of_file = readSheetBlock(sceneA(), "sheet");
+  EXPECT_EQ(sheet.blank_radius, sheet_of_file.blank_radius);
+  EXPECT_EQ(sheet.thickness, sheet_of_file.thickness);
+  EXPECT_EQ(sheet.elements, sheet_of_file.elements);
+  EXPECT_EQ(sheet.bottom_face_contact, sheet_of_file.bottom_face_contact);
+  EXPECT_EQ(sheet.top_face_contact, sheet_of_file.top_face_contact);
+  const DieParameters die = readDieBlock(*parsed, "die");
+  const DieParameters die_of_file = readDieBlock(sceneA(), "die");
+  EXPECT_EQ(die.radius, die_of_file.radius);
+  EXPECT_EQ(die.height, die_of_file.height);
+  EXPECT_EQ(die.nodes_radial, die_of_file.nodes_radial);
+  EXPECT_EQ(die.strain_increment_limit, die_of_file.strain_increment_limit);
+  EXPECT_EQ(errorOf([&] { readDieBlock(*parsed, "sheet"); }),
+            errorOf([&] { readDieBlock(sceneA(), "sheet"); }));
+  const auto chain_scene = scene_reader::parseSceneText(kChain, "chain.textproto");
+  const SpringChainParameters chain = readSpringChainBlock(*chain_scene, "a");
+  EXPECT_EQ(chain.role, "a");
+  EXPECT_EQ(chain.nodes, parseSpringChainBlock(kChain, "chain.textproto", "a").nodes);
+}
+
 // Reference: the numbers of docs/architecture.md, "Scenes", scene A and B.
 TEST(SceneLoader, SceneAHoldsTheNumbersOfScenesMd) {
   const SceneParameters a = loadScene(sceneA());
