@@ -1,13 +1,14 @@
 """Hard variants H1-H6 of docs/architecture.md (cases/hard/), coarse, through the real three
-processes (speed-against-error issue). Each case file is read with the scene schema and
-coarsened here (die 12 x 10 nodes and 16 sheet elements for scene A variants, 13 x 11 and 26
-for scene B's, to h = 8; H6 keeps its own resolutions: the quarter one runs to its h = 30 as
-it is and must stop there with the crushed-die diagnostic, the 4x one runs 3 increments, ~8 s
-each). Every other variant must reach its h (the outcome measured for these coarse
-versions), and every row of history.csv must be finite with the largest contact penetration
-within 1 % of t0. A run that breaks down instead must exit non-zero with a diagnostic naming
-the increment: the guard test provokes one (a penalty 1000x too small) and checks the message
-and that history.csv is kept.
+processes (issue 21: every variant reaches its target). Each case file is read with the scene
+schema and coarsened here (die 12 x 10 nodes and 16 sheet elements for scene A variants, 13 x 11
+and 26 for scene B's), to the case's own target h; H6 keeps its own resolutions: the quarter one
+runs as it is, the 4x one runs 3 increments (~8 s each). Every variant must reach its target h
+exactly, every row of history.csv must be finite, and the largest contact penetration within
+1 % of t0. Two do not reach it yet and are marked expected failures (H2: the penetration guard
+at h = 27.0; H5: r2 at h = 18.3; docs/validation-coupled.md, "The die's corner"); unittest
+reports them as such and fails the suite once they pass, so the mark must go then. A run that
+breaks down instead must exit non-zero with a diagnostic naming the increment: the guard test
+provokes one (a penalty 1000x too small) and checks the message and that history.csv is kept.
 The full-resolution outcomes are measured by `./flexdie bench --hard` (docs/validation.md).
 """
 import csv
@@ -42,8 +43,10 @@ def sheet_of(scene):
     return fp.body(scene, "sheet", sheet_pb2.sheet)
 
 
-def coarsen(scene, h=8.0):
-    b_like = len(scene.rigid_tool) > 0
+def coarsen(scene, h=None):
+    """The coarse version of a hard variant, to `h` (default: its own target)."""
+    h = h if h is not None else scene.end.bulge_height
+    b_like = any(tool.name == "die_ring" for tool in scene.rigid_tool)
     die_of(scene).nodes_radial, die_of(scene).nodes_axial = (13, 11) if b_like else (12, 10)
     sheet_of(scene).elements = 26 if b_like else 16
     return to_height(scene, h)
@@ -111,7 +114,15 @@ class H1DieNu04999(HardCase, unittest.TestCase):
 
 
 class H2ThinSheet(HardCase, unittest.TestCase):
+    """Not yet: the penetration guard stops it at h = 27.0 (1.17 % of t0, increment 706)."""
     name = "h2_thin_sheet"
+    @unittest.expectedFailure
+    def test_outcome(self):
+        super().test_outcome()
+
+    @unittest.expectedFailure
+    def test_penetration_stays_below_one_percent_of_t0(self):
+        super().test_penetration_stays_below_one_percent_of_t0()
 
 
 class H3Friction05(HardCase, unittest.TestCase):
@@ -123,7 +134,17 @@ class H4PerturbedCloud(HardCase, unittest.TestCase):
 
 
 class H5SoftDie(HardCase, unittest.TestCase):
+    """Not yet: r_min falls below min_step_fraction at h = 18.3 (r2 at a top-face node of the
+    die, whose tangent has negative modes along the top face under |p| ~ 10 G)."""
     name = "h5_soft_die"
+
+    @unittest.expectedFailure
+    def test_outcome(self):
+        super().test_outcome()
+
+
+class HypoelasticDie(HardCase, unittest.TestCase):
+    name = "a_hypoelastic_die"
 
 
 class H6QuarterResolution(HardCase, unittest.TestCase):

@@ -137,10 +137,13 @@ TEST(SceneLoader, SceneAHoldsTheNumbersOfScenesMd) {
   EXPECT_NEAR(mr->bulk_modulus, 10.0 / (3 * 0.02), 1e-6);
   EXPECT_EQ(mr->volumetric, MooneyRivlinMaterial::Volumetric::SimoTaylor);
   EXPECT_DOUBLE_EQ(die.wall_surface_depth, 10.0);
-  ASSERT_EQ(a.contacts.size(), 2u);
+  ASSERT_EQ(a.contacts.size(), 3u);
   EXPECT_EQ(a.contacts[1].slave, "die.wall");
-  EXPECT_TRUE(sheet.bottom_face_contact);  // named by the contact pair
-  EXPECT_FALSE(sheet.top_face_contact);    // nothing touches the top face in scene A
+  EXPECT_EQ(a.contacts[2].slave, "sheet.top");  // against the upper die's hole wall
+  ASSERT_EQ(a.rigid_tools.size(), 1u);
+  EXPECT_EQ(a.rigid_tools[0].name, "upper_die");
+  EXPECT_TRUE(sheet.bottom_face_contact);  // named by the contact pairs
+  EXPECT_TRUE(sheet.top_face_contact);
   EXPECT_EQ(a.reported_heights, (std::vector<double>{19.5, 30.0}));
   EXPECT_DOUBLE_EQ(*a.end.bulge_height, 30.0);
   EXPECT_EQ(die.tangent_reuse, 8);              // the scene's choice (docs/validation-coupled.md)
@@ -365,7 +368,12 @@ TEST(SceneLoader, TheSheetsFacesFollowTheContactPairsOfItsRole) {
     text.replace(at, 6, "\"blank");
   const SheetParameters as_blank = parseSheetBlock(text, "a.textproto", "blank");
   EXPECT_TRUE(as_blank.bottom_face_contact);
-  EXPECT_FALSE(as_blank.top_face_contact);
+  EXPECT_TRUE(as_blank.top_face_contact);  // the pair with the upper die's wall
+  // Without that pair the top face is no interface surface.
+  const std::string::size_type pair = text.find("contact { slave: \"blank.top\"");
+  ASSERT_NE(pair, std::string::npos);
+  text.erase(pair, text.find('\n', pair) - pair);
+  EXPECT_FALSE(parseSheetBlock(text, "a.textproto", "blank").top_face_contact);
   EXPECT_EQ(as_blank.elements, as_sheet.elements);
 }
 
