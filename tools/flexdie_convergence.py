@@ -160,14 +160,14 @@ def main():
             got = at_height(folder, h)
             if got is None:
                 continue
-            row, profile, increments = got
+            row, profile, _ = got
             values[k] = {"force": float(row["piston_force"]), "pole": float(row["pole_thickness"]),
                          "profile": [interpolate(profile, r) for r in grid],
-                         "increments": increments, "dofs": dofs(scene),
+                         "increment": int(row["increment"]), "dofs": dofs(scene),
                          "seconds": result["coupler_seconds"]}
         finest = values[max(values)]["profile"] if values else None
         for k, v in sorted(values.items()):
-            rows.append({"h": h, "k": k, "dofs": v["dofs"], "increments": v["increments"],
+            rows.append({"h": h, "k": k, "dofs": v["dofs"], "increment": v["increment"],
                          "seconds": v["seconds"], "piston_force": v["force"],
                          "pole_thickness": v["pole"], "profile_rms_vs_finest": rms(v["profile"], finest)})
         print_table(h, values, runs, factors)
@@ -180,7 +180,7 @@ def main():
 
 def print_table(h, values, runs, factors):
     print("\nh = %g\n" % h)
-    print("| k | DOFs | increments | piston force N | pole t mm | profile RMS vs finest, % t0 |")
+    print("| k | DOFs | increment at h | piston force N | pole t mm | profile RMS vs finest, % t0 |")
     print("|---|---|---|---|---|---|")
     finest = values[max(values)]["profile"] if values else None
     t0 = bodies(runs[0][1])[1].thickness
@@ -189,7 +189,7 @@ def print_table(h, values, runs, factors):
             print("| %g | | did not reach h | | | |" % k)
             continue
         v = values[k]
-        print("| %g | %d | %d | %.1f | %.6f | %.3f |" % (k, v["dofs"], v["increments"], v["force"],
+        print("| %g | %d | %d | %.1f | %.6f | %.3f |" % (k, v["dofs"], v["increment"], v["force"],
                                                      v["pole"], 100 * rms(v["profile"], finest) / t0))
     three = sorted(values)[-3:]
     if len(three) < 3 or three[1] != 2 * three[0] or three[2] != 2 * three[1]:
