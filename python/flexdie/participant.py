@@ -65,8 +65,19 @@ from . import state_file
 
 COUPLER = "coupler"
 POLL_SLICE_MS = 50          # as the C++ client: poll in slices, look at the monitor in between
+
 LINGER_MS = 2000
 DEFAULT_HANDSHAKE_TIMEOUT_S = 30.0  # the scene's numerics.handshake_timeout_s default
+
+# docs/protocol.md, "Message size": the largest message the coupler may send, checked before it
+# is parsed; the same rule as the C++ receiver (protocol/MessageSizeLimit).
+HANDSHAKE_MESSAGE_LIMIT = 8 << 20  # before the Welcome: 8 MiB
+
+
+def message_size_limit(n, m):
+    """1 MiB + 64 (n^2 + 2 m n + n + 2 m) bytes for a participant of n interface DOFs and m
+    points (the shape its Hello declared)."""
+    return 1048576 + 64 * (n * n + 2 * m * n + n + 2 * m)
 
 
 # --------------------------------------------------------------------------------------
@@ -403,6 +414,7 @@ class Client:
         self._socket = self._context.socket(zmq.DEALER)
         self._socket.setsockopt(zmq.ROUTING_ID, role.encode("utf-8"))
         self._socket.setsockopt(zmq.LINGER, LINGER_MS)
+        self._socket.setsockopt(zmq.MAXMSGSIZE, 2**31 - 1)  # the most protobuf parses
         self._socket.setsockopt(zmq.HEARTBEAT_IVL, 1000)      # tcp: a silent host drops
         self._socket.setsockopt(zmq.HEARTBEAT_TIMEOUT, 5000)
         self._monitor = self._socket.get_monitor_socket(
@@ -681,6 +693,14 @@ class Client:
         if len(frames) != 1:
             raise ProtocolError(f"a message from the coupler has {len(frames)} frames, "
                                 "expected 1")
+        welcomed = self.output_folder is not None
+        limit = message_size_limit(self.n, self.m) if welcomed else HANDSHAKE_MESSAGE_LIMIT
+        if len(frames[0]) > limit:
+            shape = f"for this interface (n = {self.n}, m = {self.m})" if welcomed else \
+                "before the handshake"
+            raise ProtocolError(f"message from '{COUPLER}' of {len(frames[0])} bytes exceeds the "
+                                f"limit of {limit} bytes {shape} (docs/protocol.md, \"Message "
+                                f"size\")")
         env = coupling_pb2.Envelope()
         try:
             env.ParseFromString(frames[0])

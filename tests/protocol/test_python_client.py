@@ -311,6 +311,39 @@ class MalformedMessages(ClientTest):
                             "is not a valid flexdie Envelope (3 bytes)")
 
 
+class MessageSize(ClientTest):
+    """docs/protocol.md, "Message size": 1 MiB + 64 (n^2 + 2 m n + n + 2 m) bytes after the
+    handshake (n = 2, m = 3: 1 049 600), 8 MiB before it; checked before the bytes are parsed."""
+
+    def test_the_limit_follows_from_the_hellos_shape(self):
+        self.assertEqual(fp.message_size_limit(N, M), 1048576 + 64 * (4 + 12 + 2 + 6))
+        self.assertEqual(fp.HANDSHAKE_MESSAGE_LIMIT, 8388608)
+
+    def test_a_message_one_byte_over_the_limit_is_refused_before_parsing(self):
+        limit = fp.message_size_limit(N, M)
+        message = self.assertRejected(
+            lambda c: c.router.send_multipart([c.peer, b"\x00" * (limit + 1)]),
+            "exceeds the limit of %d bytes for this interface (n = 2, m = 3)" % limit)
+        self.assertIn("message from 'coupler' of %d bytes" % (limit + 1), message)
+
+    def test_a_message_at_the_limit_passes_the_size_check(self):
+        """limit bytes are parsed (and, being no Envelope, refused as such)."""
+        limit = fp.message_size_limit(N, M)
+        self.assertRejected(lambda c: c.router.send_multipart([c.peer, b"\xff" * limit]),
+                            "is not a valid flexdie Envelope (%d bytes)" % limit)
+
+    def test_an_oversized_message_in_the_handshake_is_refused(self):
+        def script(c):
+            c.receive()
+            c.router.send_multipart([c.peer, b"\x00" * (fp.HANDSHAKE_MESSAGE_LIMIT + 1)])
+        coupler, client = self.start(script)
+        with self.assertRaises(fp.ProtocolError) as caught:
+            client.connect(test_geometry(), software="test")
+        coupler.join()
+        self.assertIn("exceeds the limit of 8388608 bytes before the handshake",
+                      str(caught.exception))
+
+
 class Sequence(ClientTest):
     def test_a_message_out_of_order(self):
         self.assertRejected(lambda c: c.send(1, interface_increment=interface()),
