@@ -23,12 +23,18 @@ constexpr double kImmediateFraction = 1e-5;
 // land short again and again with r4 shrinking geometrically to a zero step (as scene B's sheet
 // top against the die ring's fillet does).
 constexpr double kImmediateTouchFraction = 1e-3;
+// The share of a pair's penetration bound (numerics.max_penetration_fraction of its thickness)
+// within which the normal penalty holds a step's force increment, and the factor a raise puts
+// above the bound's penalty (so that the raised trial, with its larger d lambda_n, holds it too).
+constexpr double kPenaltyBoundShare = 0.25;
+constexpr double kPenaltyRaise = 2.0;
 }  // namespace
 
 NodeToSegmentContact::NodeToSegmentContact(const SceneParameters& scene)
     : pair_parameters_(scene.contacts),
       normal_factor_(scene.numerics.normal_penalty_factor),
-      tangential_factor_(scene.numerics.tangential_penalty_factor) {
+      tangential_factor_(scene.numerics.tangential_penalty_factor),
+      max_penetration_fraction_(scene.numerics.max_penetration_fraction) {
   for (const auto& p : pair_parameters_) laws_.emplace_back(p.friction);
   for (const auto& t : scene.rigid_tools) tools_.emplace_back(t);
 }
@@ -78,6 +84,7 @@ void NodeToSegmentContact::project(const InterfaceSystem& system, const Eigen::M
     c.gap = cp.gap;
     c.normal = cp.normal;
     c.tangent = cp.tangent;
+    c.gap_rate = cp.normal;
     c.candidate = cp.beyond_ends == 0;  // past the tool's ends: no partner (as for segments)
     return;
   }
@@ -119,6 +126,7 @@ void NodeToSegmentContact::projectOnSegments(const InterfaceSystem& system,
       c.tangent = d / std::sqrt(length2);
       c.normal = outwardNormal(c.tangent, pair.master_side);
       c.gap = (xs - (xa + xi * d)).dot(c.normal);
+      c.gap_rate = c.normal;
     }
   }
   if (c.candidate && m.size() > 2) smoothNormal(system, x, c);
@@ -151,6 +159,9 @@ void NodeToSegmentContact::smoothNormal(const InterfaceSystem& system, const Eig
   const Eigen::Vector2d t(-c.normal.y(), c.normal.x());
   c.tangent = t.dot(c.tangent) >= 0 ? t : Eigen::Vector2d(-t);
   c.gap = (xs - xc).dot(c.normal);
+  // Inside the segment xs - xc lies along n_seg, g = h (n . n_seg): w = (n . n_seg) n_seg. At an
+  // end node the closest point is the node itself: w = n.
+  c.gap_rate = c.xi > 0 && c.xi < 1 ? Eigen::Vector2d(c.normal.dot(n) * n) : c.normal;
 }
 
 void NodeToSegmentContact::prepare(const InterfaceSystem& system) {
@@ -172,7 +183,8 @@ void NodeToSegmentContact::prepare(const InterfaceSystem& system) {
   for (auto& c : points_) {
     c.flips = 0;
     project(system, x, c);
-    c.beta_n = normal_factor_ * pair_scale[c.pair];
+    if (!active(c)) c.beta_n_floor = 0;
+    c.beta_n = std::max(normal_factor_ * pair_scale[c.pair], c.beta_n_floor);
     c.beta_t = tangential_factor_ * pair_scale[c.pair];
     if (!c.candidate) {
       if (active(c)) switchState(c, ContactState::Free);  // slid off the master's end
@@ -206,6 +218,14 @@ std::vector<double> NodeToSegmentContact::pairPenaltyScales(const InterfaceSyste
   return pair_scale;
 }
 
+bool NodeToSegmentContact::raisePenalty(ContactPoint& c) const {
+  const double bound = kPenaltyBoundShare * max_penetration_fraction_ * pairs_[c.pair].thickness;
+  const double step_force = residualStepFraction() * std::max(c.dlambda_n, 0.0);
+  if (!(bound > 0) || step_force <= bound * c.beta_n) return false;
+  c.beta_n = c.beta_n_floor = kPenaltyRaise * step_force / bound;
+  return true;
+}
+
 ContactContribution NodeToSegmentContact::contribution(const InterfaceSystem& system) const {
   const Eigen::Index m2 = 2 * system.pointCount();
   std::vector<Eigen::Triplet<double>> t;
@@ -213,8 +233,8 @@ ContactContribution NodeToSegmentContact::contribution(const InterfaceSystem& sy
   out.f = Eigen::VectorXd::Zero(m2);
   for (const auto& c : points_) {
     if (!active(c)) continue;
-    const Eigen::Matrix2d E = law(c).tangent(c, c.normal, c.tangent);
-    if (law(c).unsymmetric(c)) out.symmetric = false;
+    const Eigen::Matrix2d E = law(c).tangent(c, c.normal, c.tangent, c.gap_rate);
+    if (law(c).unsymmetric(c) || c.gap_rate != c.normal) out.symmetric = false;
     const Eigen::Vector2d f =
         law(c).gapForce(c, c.gap, residualStepFraction(), c.normal, c.tangent);
     // N_c: +1 on the slave, -(1 - xi), -xi on the master's segment ends.
@@ -244,12 +264,13 @@ void NodeToSegmentContact::switchState(ContactPoint& c, ContactState to) {
   ++c.flips;
 }
 
-// eq. (12): the slave's motion relative to its contact point, along n and t.
+// eq. (12): the slave's motion relative to its contact point; the gap's rate along w, the
+// tangential motion along t.
 void NodeToSegmentContact::relativeMotion(ContactPoint& c, const Eigen::VectorXd& d) const {
   Eigen::Vector2d rel = d.segment<2>(2 * c.slave);
   if (c.master_a >= 0)
     rel -= (1 - c.xi) * d.segment<2>(2 * c.master_a) + c.xi * d.segment<2>(2 * c.master_b);
-  c.dgap_n = c.normal.dot(rel);
+  c.dgap_n = c.gap_rate.dot(rel);
   c.dgap_t = c.tangent.dot(rel);
 }
 
@@ -287,6 +308,7 @@ bool NodeToSegmentContact::switchActive(ContactPoint& c) {
     ++statistics_.chatter;
     return false;
   }
+  if (raisePenalty(c)) return true;
   const double scale = std::max(std::abs(c.lambda_n), std::abs(c.dlambda_n));
   const double r5 = law(c).stickSlipFraction(c);
   if (c.lambda_n <= 1e-12 * scale && c.dlambda_n < 0) {
@@ -432,7 +454,7 @@ void NodeToSegmentContact::saveState(StateWriter& out) const {
   for (const ContactPoint& c : points) {
     out.putInt(static_cast<std::int64_t>(c.state));
     out.put(std::vector<double>{c.lambda_n, c.lambda_t, c.beta_n, c.beta_t, c.dgap_n, c.dgap_t,
-                                c.dlambda_n, c.dlambda_t, c.xi, c.gap});
+                                c.dlambda_n, c.dlambda_t, c.xi, c.gap, c.beta_n_floor});
     out.putInt(c.slip_sign);
     out.putInt(static_cast<std::int64_t>(c.pair));
     out.putInt(c.slave_local);
@@ -453,10 +475,10 @@ void NodeToSegmentContact::restoreState(StateReader& in) {
   for (ContactPoint& c : points) {
     c.state = static_cast<ContactState>(in.getInt());
     const std::vector<double> v = in.getDoubles();
-    in.check(v.size() == 10, "a contact point of another format");
+    in.check(v.size() == 11, "a contact point of another format");
     c.lambda_n = v[0], c.lambda_t = v[1], c.beta_n = v[2], c.beta_t = v[3];
     c.dgap_n = v[4], c.dgap_t = v[5], c.dlambda_n = v[6], c.dlambda_t = v[7];
-    c.xi = v[8], c.gap = v[9];
+    c.xi = v[8], c.gap = v[9], c.beta_n_floor = v[10];
     c.slip_sign = int(in.getInt());
     c.pair = static_cast<std::size_t>(in.getInt());
     c.slave_local = int(in.getInt());

@@ -11,14 +11,36 @@
 //   Kc = sum N_c^T E N_c  (non-symmetric with slip: UMFPACK),  fc = sum N_c^T fc_c.
 // Each pair's length scale, for the tolerance of a touch, is the thickness its surfaces declare
 // (the smaller positive Surface::thickness: a sheet's t0), 1 mm between bulk bodies.
-// Penalties are relative to the slaves' condensed stiffness, one value per contact pair:
-//   beta_n = normal_penalty_factor * k,  beta_t = tangential_penalty_factor * k,
-//   k = median over the pair's slave points of min(k_r, k_z), (k_r, k_z) = the point's two
-//   diagonal entries of G S G^T; the smaller is the material's (at a wall or an axis the other
-//   holds the essential condition's penalty, some 10^4 times stiffer, which would make a wall
-//   corner point's contact spring that much stiffer).
+// Penalties are relative to the slaves' condensed stiffness, one value per contact pair,
+//   beta_t = tangential_penalty_factor * k,  k = median over the pair's slave points of
+//   min(k_r, k_z), (k_r, k_z) = the point's two diagonal entries of G S G^T; the smaller is the
+//   material's (at a wall or an axis the other holds the essential condition's penalty, some
+//   10^4 times stiffer, which would make a wall corner point's contact spring that much stiffer),
+// and the normal one per point, beta_n = max(normal_penalty_factor * k, the point's floor). On a
+// pair with a thin body (thickness t > 0) a trial whose force increment d lambda_n (per unit
+// step, PenaltyCoulombLaw) would leave, over a step of the expected size r_est, a penetration of
+// more than kPenaltyBoundShare of the pair's bound phi t (phi = numerics.max_penetration_fraction)
+// raises the point's floor and is solved again (as a state change at r = 0 is):
+//   r_est max(d lambda_n, 0) / beta_n <= kPenaltyBoundShare phi t,
+//   else  beta_n = kPenaltyRaise r_est d lambda_n / (kPenaltyBoundShare phi t).
+// In the rate form a step's force increment r d lambda_n leaves a penetration of r d lambda_n /
+// beta_n (the gap term closes it in the next step), and d lambda_n tends to the constraint's
+// force rate as beta_n grows, so the raise settles. The floor holds while the point is in
+// contact (a point whose force grows much faster than its body's stiffness k allows, the die's
+// corner pressed into a thin sheet's clamped edge, H2: ~900 N a step on 5.3e5 N/mm, would
+// otherwise penetrate 2.2e-3 mm of a 2e-3 mm bound). beta_n may change between and inside
+// increments: the force is integrated, not beta_n g, so a new beta_n makes no force jump.
 // Normals are smoothed: nodal normals (the mean of the two adjacent segments') interpolated
-// along the segment, so a sliding contact point's force turns continuously over a node.
+// along the segment, so a sliding contact point's force turns continuously over a node. The gap
+// is still measured from the closest point on the straight segment, g = h (n . n_seg) with h the
+// distance along the segment's own normal n_seg, so its rate is along that normal:
+//   dg = w . du_rel,  w = (n . n_seg) n_seg  inside a segment,  w = n  at a node (the closest
+//   point a segment's end) or on a rigid tool (its exact normal),
+// and the tangent is E = beta_n m w^T (+ beta_t t t^T), not symmetric where w differs from n.
+// With w = n instead, a slave sliding along a segment whose smoothed normal is tilted by alpha
+// from the segment's would close (or open) the gap by sin(alpha) times its slide in the
+// linearization, never in the geometry: near the clamped edge of a thin sheet (alpha ~ 14 deg
+// between segments kinked by 30 deg) the trial then slides the point instead of pushing it out.
 // A slave up to kEndExtension of the end segment's length beyond the master's end projects
 // onto that end (the die corner under the clamped sheet edge); beyond that it has no partner.
 // State changes (R-minimum r4, r5; docs/architecture.md): a free point that would penetrate limits
@@ -57,6 +79,9 @@ struct ContactPoint : ContactForceState {
   Eigen::Index master_a = -1, master_b = -1;  // global points of the master segment (-1: rigid)
   double xi = 0, gap = 0;
   Eigen::Vector2d normal = Eigen::Vector2d::Zero(), tangent = Eigen::Vector2d::Zero();
+  // w: the gap's rate direction, dg = w . du_rel (the gap's linearization; see the header).
+  Eigen::Vector2d gap_rate = Eigen::Vector2d::Zero();
+  double beta_n_floor = 0;  // the normal penalty a trial raised it to, held while in contact
 };
 
 struct ContactStatistics {
@@ -133,6 +158,9 @@ class NodeToSegmentContact {
   void smoothNormal(const InterfaceSystem& system, const Eigen::Matrix2Xd& x,
                     ContactPoint& c) const;
   std::vector<double> pairPenaltyScales(const InterfaceSystem& system) const;
+  // After a trial's force increments: raises c's normal penalty where the header's bound does
+  // not hold; true if raised (the trial is solved again).
+  bool raisePenalty(ContactPoint& c) const;
   const PenaltyCoulombLaw& law(const ContactPoint& c) const { return laws_[c.pair]; }
   void switchState(ContactPoint& c, ContactState to);
   // A point's state change due at r = 0 (Coupler::solveTrial solves again); true if switched.
@@ -151,6 +179,7 @@ class NodeToSegmentContact {
   std::vector<Pair> pairs_;
   std::vector<ContactPoint> points_;
   double normal_factor_, tangential_factor_;
+  double max_penetration_fraction_;
   bool set_up_ = false;
   std::optional<std::vector<ContactPoint>> restored_;  // restoreState(), until prepare()
   double residual_step_fraction_ = 1;                  // the gap term's divisor, set at each commit

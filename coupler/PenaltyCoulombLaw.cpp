@@ -13,8 +13,9 @@ Eigen::Vector2d PenaltyCoulombLaw::forceDirection(const ContactForceState& c,
 }
 
 Eigen::Matrix2d PenaltyCoulombLaw::tangent(const ContactForceState& c, const Eigen::Vector2d& n,
-                                           const Eigen::Vector2d& t) const {
-  Eigen::Matrix2d E = c.beta_n * forceDirection(c, n, t) * n.transpose();
+                                           const Eigen::Vector2d& t,
+                                           const Eigen::Vector2d& w) const {
+  Eigen::Matrix2d E = c.beta_n * forceDirection(c, n, t) * w.transpose();
   if (c.state == ContactState::Stick) E += c.beta_t * t * t.transpose();
   return E;
 }

@@ -9,7 +9,9 @@
 // start closed within it (eq. 13's gap-rate term, divided by the residual step fraction r_est
 // like every correction, base/ResidualForceCorrection.hpp) and s the slip direction. On the
 // point displacements this is the force increment  fc - E du_rel  with          (eqs. 13-16)
-//   E_stick = beta_n n n^T + beta_t t t^T,  E_slip = beta_n (n - s mu t) n^T  (non-symmetric),
+//   E_stick = beta_n n w^T + beta_t t t^T,  E_slip = beta_n (n - s mu t) w^T  (non-symmetric),
+// w the gap's rate direction (dg_n = w . du_rel; NodeToSegmentContact: w = n but inside a
+// segment of a master with smoothed normals),
 //   fc = -beta_n g0 / r_est m,  m = n (stick) or n - s mu t (slip).
 // Step limits (R-minimum, docs/architecture.md): r4's force part, an active point whose normal
 // force the trial would take below zero, lambda_n / -d(lambda_n); r5, a sticking point that the
@@ -45,9 +47,10 @@ class PenaltyCoulombLaw {
   // m = n (stick) or n - s mu t (slip): the direction of the normal penalty's force.
   Eigen::Vector2d forceDirection(const ContactForceState& c, const Eigen::Vector2d& n,
                                  const Eigen::Vector2d& t) const;
-  // E: the tangent of the force increment against the relative motion (eqs. 14-16).
+  // E: the tangent of the force increment against the relative motion (eqs. 14-16), with the
+  // gap's rate direction w (dg_n = w . du_rel; w = n where the gap is measured along n).
   Eigen::Matrix2d tangent(const ContactForceState& c, const Eigen::Vector2d& n,
-                          const Eigen::Vector2d& t) const;
+                          const Eigen::Vector2d& t, const Eigen::Vector2d& w) const;
   // True when E is not symmetric (a slipping point with friction).
   bool unsymmetric(const ContactForceState& c) const {
     return c.state == ContactState::Slip && mu_ > 0;

@@ -39,7 +39,7 @@ InterfaceSystem onePoint(const Eigen::Vector2d& position, const Eigen::Vector2d&
 }
 
 struct Step {
-  Eigen::Vector2d d;  // trial point displacement
+  Eigen::VectorXd d;  // trial point displacements
   double r_min = 1;
   std::string limit;
   int resolves = 0;
@@ -211,6 +211,32 @@ TEST(NodeToSegmentContact, ASlaveBeyondTheMastersEndHasNoPartner) {
   EXPECT_FALSE(contact.points()[2].candidate);
 }
 
+namespace {
+
+// A die point (stiffness ks, G = I) under the middle of a two-point sheet bottom face (0, 0) to
+// (10, 0), outward normal -z, each sheet point of stiffness km: the contact point at xi = 0.5
+// moves by lambda / (2 km) under a normal force lambda. `die_g`: the die point's trial load.
+InterfaceSystem dieUnderSheet(double t0, double ks, double km, const Eigen::Vector2d& die_point,
+                              const Eigen::Vector2d& die_g) {
+  CondensedSystem sheet;
+  sheet.S = km * Eigen::Matrix4d::Identity();
+  sheet.g = Eigen::Vector4d::Zero();
+  sheet.geometry.points = (Eigen::Matrix2Xd(2, 2) << 0.0, 10.0, 0.0, 0.0).finished();
+  sheet.geometry.G.resize(4, 4);
+  sheet.geometry.G.setIdentity();
+  sheet.geometry.surfaces.push_back({"bottom", {0, 1}, -1, t0});
+  CondensedSystem die;
+  die.S = ks * Eigen::Matrix2d::Identity();
+  die.g = die_g;
+  die.geometry.points = die_point;
+  die.geometry.G.resize(2, 2);
+  die.geometry.G.setIdentity();
+  die.geometry.surfaces.push_back({"top", {0}, +1, 0.0});
+  return InterfaceSystem({"sheet", "die"}, {sheet, die});
+}
+
+}  // namespace
+
 // The penetration bound of a pair comes from the thickness its surfaces declare: the smaller
 // positive one (a sheet's t0 against a bulk die's 0), none for bulk bodies only. A die point
 // 0.02 mm inside the sheet's bottom face is active at once with that penetration.
@@ -218,22 +244,8 @@ TEST(NodeToSegmentContact, APairsPenetrationBoundIsTheThinnerBodysThickness) {
   SceneParameters scene;
   scene.contacts.push_back({"die.top", "sheet.bottom", 0.0});
   for (const double t0 : {0.0, 0.5}) {
-    CondensedSystem sheet;
-    sheet.S = kStiffness * Eigen::Matrix4d::Identity();
-    sheet.g = Eigen::Vector4d::Zero();
-    sheet.geometry.points = (Eigen::Matrix2Xd(2, 2) << 0.0, 10.0, 0.0, 0.0).finished();
-    sheet.geometry.G.resize(4, 4);
-    sheet.geometry.G.setIdentity();
-    sheet.geometry.surfaces.push_back({"bottom", {0, 1}, -1, t0});
-    CondensedSystem die;
-    die.S = kStiffness * Eigen::Matrix2d::Identity();
-    die.g = Eigen::Vector2d::Zero();
-    die.geometry.points = Eigen::Vector2d(5.0, 0.02);
-    die.geometry.G.resize(2, 2);
-    die.geometry.G.setIdentity();
-    die.geometry.surfaces.push_back({"top", {0}, +1, 0.0});
     NodeToSegmentContact contact(scene);
-    contact.prepare(InterfaceSystem({"sheet", "die"}, {sheet, die}));
+    contact.prepare(dieUnderSheet(t0, kStiffness, kStiffness, {5.0, 0.02}, {0.0, 0.0}));
     ASSERT_EQ(contact.points().size(), 1u);
     EXPECT_NE(contact.points()[0].state, ContactState::Free);
     EXPECT_NEAR(contact.statistics().max_penetration, 0.02, 1e-14);
@@ -288,4 +300,112 @@ TEST(NodeToSegmentContact, ACorrectionClosesThePenetrationAndKeepsTheBalance) {
   EXPECT_NEAR(lambda1, lambda + beta * k * P / ((k + beta) * (k + beta)), 1e-9);
   EXPECT_NEAR(k * z, -P + lambda1, 1e-9);  // still in balance
   EXPECT_EQ(contact.statistics().active, 1);
+}
+
+// The normal penalty's floor on a thin pair (NodeToSegmentContact.hpp): two springs and a
+// penalty in series. A die point of stiffness ks touching the sheet's face (gap 0) is pushed by
+// F; the sheet's contact point (between two points of stiffness km) has stiffness 2 km. With
+// penalty beta the trial force is lambda(beta) = F / (1 + ks / beta + ks / (2 km)) and the
+// penetration lambda / beta. The stiffness rule gives beta0 = 300 ks = 3e4 N/mm, whose
+// penetration 3.3e-3 mm exceeds the bound's share 0.25 * 0.01 * t0 = 5e-4 mm (t0 = 0.2): the
+// trial is solved again with beta1 = 2 lambda(beta0) / 5e-4 (first increment: r_est = 1), which
+// holds the push within half that share. The floor stays while the point is in contact; without
+// a thickness (a pair of bulk bodies) there is no floor.
+TEST(NodeToSegmentContact, ThePenaltyHoldsAForceIncrementWithinAShareOfTheThinBodysBound) {
+  const double ks = 100.0, km = 1e4, F = 100.0, t0 = 0.2;
+  SceneParameters scene;
+  scene.contacts.push_back({"die.top", "sheet.bottom", 0.0});
+  const auto lambda = [&](double beta) { return F / (1 + ks / beta + ks / (2 * km)); };
+  const double beta0 = 300 * ks, bound = 0.25 * 0.01 * t0;
+  ASSERT_GT(lambda(beta0) / beta0, bound);  // the stiffness rule alone would not hold it
+  const double beta1 = 2 * lambda(beta0) / bound;
+
+  NodeToSegmentContact contact(scene);
+  const Eigen::Vector2d x(5.0, 0.0);
+  const Step s = increment(contact, dieUnderSheet(t0, ks, km, x, {0.0, F}));
+  EXPECT_EQ(s.resolves, 1);
+  EXPECT_EQ(s.r_min, 1.0) << s.limit;
+  const ContactPoint& c = contact.points()[0];
+  EXPECT_NEAR(c.beta_n, beta1, 1e-9 * beta1);
+  EXPECT_NEAR(c.lambda_n, lambda(beta1), 1e-9);
+  // The penetration, die point's rise minus the contact point's: F / ks - lambda (1 / ks + 1 /
+  // (2 km)) = lambda / beta1, below half the share.
+  const double z_die = s.d[5], z_contact = 0.5 * (s.d[1] + s.d[3]);
+  EXPECT_NEAR(z_die - z_contact, lambda(beta1) / beta1, 1e-12);
+  EXPECT_LT(z_die - z_contact, bound);  // about half of it: lambda(beta1) ~ lambda(beta0)
+
+  // Held in the next increment, where the point is pulled off (it separates where its force
+  // vanishes, r4), dropped once it is free.
+  const Eigen::Vector2d x1 = x + s.d.segment<2>(4);
+  const Step pull = increment(contact, dieUnderSheet(t0, ks, km, x1, {0.0, -2 * F}));
+  EXPECT_NEAR(contact.points()[0].beta_n, beta1, 1e-9 * beta1);
+  EXPECT_EQ(pull.limit.rfind("r4", 0), 0u) << pull.limit;
+  EXPECT_EQ(contact.points()[0].state, ContactState::Free);
+  contact.prepare(dieUnderSheet(t0, ks, km, x1, Eigen::Vector2d::Zero()));
+  EXPECT_NEAR(contact.points()[0].beta_n, beta0, 1e-9 * beta0);
+
+  NodeToSegmentContact bulk(scene);
+  const Step b = increment(bulk, dieUnderSheet(0.0, ks, km, x, {0.0, F}));
+  EXPECT_EQ(b.resolves, 0);
+  EXPECT_NEAR(bulk.points()[0].beta_n, beta0, 1e-9 * beta0);
+  EXPECT_NEAR(bulk.points()[0].lambda_n, lambda(beta0), 1e-9);
+}
+
+// The gap's rate with smoothed normals (NodeToSegmentContact.hpp): a master kinked by 45 degrees
+// at (10, 0), (0, 0) -> (10, 0) -> (20, 10), outward normal below. A slave inside the first
+// segment at xi = 0.75 has the smoothed normal n tilted by alpha = 0.75 * 22.5 degrees from the
+// segment's n_seg = -z, and the gap g = h cos(alpha) of its depth h below the segment. Sliding
+// along the segment leaves h as it is (g changes by O(h) only, as n turns); moving along n_seg
+// changes g by cos(alpha) per mm. The linearized dg (= w . du_rel, w = (n . n_seg) n_seg) says
+// the same, where n . du_rel would say -sin(alpha) = -0.29 per mm of slide.
+TEST(NodeToSegmentContact, TheGapsRateFollowsTheGeometryUnderASmoothedNormal) {
+  SceneParameters scene;
+  scene.contacts.push_back({"die.top", "sheet.bottom", 0.0});
+  const auto system = [](const Eigen::Vector2d& slave) {
+    CondensedSystem sheet;
+    sheet.S = kStiffness * Eigen::MatrixXd::Identity(6, 6);
+    sheet.g = Eigen::VectorXd::Zero(6);
+    sheet.geometry.points = (Eigen::Matrix2Xd(2, 3) << 0.0, 10.0, 20.0, 0.0, 0.0, 10.0).finished();
+    sheet.geometry.G.resize(6, 6);
+    sheet.geometry.G.setIdentity();
+    sheet.geometry.surfaces.push_back({"bottom", {0, 1, 2}, -1, 0.2});
+    CondensedSystem die;
+    die.S = kStiffness * Eigen::Matrix2d::Identity();
+    die.g = Eigen::Vector2d::Zero();
+    die.geometry.points = slave;
+    die.geometry.G.resize(2, 2);
+    die.geometry.G.setIdentity();
+    die.geometry.surfaces.push_back({"top", {0}, +1, 0.0});
+    return InterfaceSystem({"sheet", "die"}, {sheet, die});
+  };
+  const Eigen::Vector2d xs(7.5, -0.01);
+  const double h = 0.01;
+  NodeToSegmentContact contact(scene);
+  contact.prepare(system(xs));
+  const ContactPoint& c = contact.points()[0];
+  ASSERT_TRUE(c.candidate);
+  EXPECT_NEAR(c.xi, 0.75, 1e-14);
+  // n = the normalized mix 0.25 n_seg + 0.75 (the node's normal, 22.5 degrees off).
+  const double kink = std::atan(1.0) / 2;
+  const double alpha = std::atan2(0.75 * std::sin(kink), 0.25 + 0.75 * std::cos(kink));
+  EXPECT_NEAR(std::atan2(c.normal.x(), -c.normal.y()), alpha, 1e-12);
+  const double g0 = h * std::cos(alpha);
+  EXPECT_NEAR(c.gap, g0, 1e-14);
+  // What the linearization leaves out, O(h): a slide turns n, g = h cos(alpha(xi)) with
+  // alpha = atan2(y, x), y = xi sin(kink), x = 1 - xi + xi cos(kink), ds = 10 dxi.
+  const double xi = 0.75, y = xi * std::sin(kink), x = 1 - xi + xi * std::cos(kink);
+  const double dalpha = (x * std::sin(kink) - y * (std::cos(kink) - 1)) / (x * x + y * y);
+  const double slide_tilt = -h * std::sin(alpha) * dalpha / 10;  // -1.1e-4 mm per mm
+  const double eps = 1e-3;
+  for (const Eigen::Vector2d& motion : {Eigen::Vector2d(1, 0), Eigen::Vector2d(0, -1)}) {
+    Eigen::VectorXd d = Eigen::VectorXd::Zero(8);
+    d.segment<2>(6) = motion;  // the slave alone
+    contact.prepare(system(xs));
+    contact.evaluate(d);
+    const double rate = contact.points()[0].dgap_n;
+    contact.prepare(system(xs + eps * motion));
+    const double geometric = (contact.points()[0].gap - g0) / eps;
+    EXPECT_NEAR(rate, motion.y() == 0 ? 0.0 : std::cos(alpha), 1e-12);
+    EXPECT_NEAR(rate, geometric - (motion.y() == 0 ? slide_tilt : 0.0), 1e-8);
+  }
 }

@@ -36,7 +36,7 @@ TEST(PenaltyCoulombLaw, TangentAndGapForceAreTheClosedForms) {
   ContactForceState c = point(ContactState::Stick, 50, 0);
   const Eigen::Matrix2d stick =
       1000 * kNormal * kNormal.transpose() + 400 * kTangent * kTangent.transpose();
-  EXPECT_LT((law.tangent(c, kNormal, kTangent) - stick).norm(), 1e-12 * stick.norm());
+  EXPECT_LT((law.tangent(c, kNormal, kTangent, kNormal) - stick).norm(), 1e-12 * stick.norm());
   EXPECT_FALSE(law.unsymmetric(c));
   const Eigen::Vector2d f = law.gapForce(c, -0.01, 0.5, kNormal, kTangent);
   EXPECT_LT((f - 1000 * 0.01 / 0.5 * kNormal).norm(), 1e-12 * 20);
@@ -45,7 +45,7 @@ TEST(PenaltyCoulombLaw, TangentAndGapForceAreTheClosedForms) {
   c.slip_sign = +1;
   const Eigen::Vector2d m = kNormal - 0.2 * kTangent;
   const Eigen::Matrix2d slip = 1000 * m * kNormal.transpose();
-  EXPECT_LT((law.tangent(c, kNormal, kTangent) - slip).norm(), 1e-12 * slip.norm());
+  EXPECT_LT((law.tangent(c, kNormal, kTangent, kNormal) - slip).norm(), 1e-12 * slip.norm());
   EXPECT_TRUE(law.unsymmetric(c));
   EXPECT_FALSE(PenaltyCoulombLaw(0.0).unsymmetric(c));
   EXPECT_EQ(PenaltyCoulombLaw(0.0).touchState(), ContactState::Slip);
