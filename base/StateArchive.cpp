@@ -7,7 +7,7 @@
 namespace flexdie {
 namespace {
 constexpr char kMagic[4] = {'F', 'L', 'X', 'S'};
-constexpr std::int64_t kFormatVersion = 2;
+constexpr std::int64_t kFormatVersion = 3;
 }  // namespace
 
 StateWriter::StateWriter(const std::string& kind) {

@@ -605,7 +605,8 @@ void Coupler::writeCheckpoint(const std::vector<CommittedAnswer>& committed) {
 
 // What the next increments use of the past: the load and control state, the contact's and the
 // interface forces' states, the equilibrium back-off, r6's reference, the last summary (r_out's
-// current values).
+// current values); and for run.json the out-of-balance warnings and the counts of controlling
+// limits.
 void Coupler::saveState(StateWriter& out) const {
   out.putInt(increment_);
   out.put(last_r_min_);
@@ -617,6 +618,7 @@ void Coupler::saveState(StateWriter& out) const {
   out.put(merged_);
   out.put(interface_mismatch_);
   out_of_balance_.saveState(out);
+  statistics_.saveState(out);
   out.putInt(static_cast<std::int64_t>(paraview_->entries().size()));
   for (const ParaViewCollection::Entry& e : paraview_->entries()) {
     out.put(e.time);
@@ -654,6 +656,7 @@ void Coupler::restoreState(StateReader& in) {
   merged_ = in.getMap();
   interface_mismatch_ = in.getMap();
   out_of_balance_.restoreState(in);
+  statistics_.restoreState(in);
   restored_paraview_.clear();
   for (std::int64_t n = in.getInt(), i = 0; i < n; ++i) {
     ParaViewCollection::Entry e;

@@ -1,5 +1,6 @@
 #include "coupler/RunStatistics.hpp"
 
+#include <cmath>
 #include <cstdint>
 
 #include "base/Version.hpp"
@@ -75,6 +76,17 @@ void RunStatistics::fill(RunRecord& r,
     p.bytes_received = static_cast<std::uint64_t>(traffic.bytes_sent);
     r.processes.push_back(std::move(p));
   }
+}
+
+void RunStatistics::saveState(StateWriter& out) const {
+  std::map<std::string, double> counts;
+  for (const auto& [kind, n] : controlling_counts_) counts[kind] = double(n);
+  out.put(counts);
+}
+
+void RunStatistics::restoreState(StateReader& in) {
+  controlling_counts_.clear();
+  for (const auto& [kind, n] : in.getMap()) controlling_counts_[kind] = std::lround(n);
 }
 
 }  // namespace flexdie

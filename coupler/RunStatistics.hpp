@@ -1,7 +1,10 @@
 // The run's statistics, for run.json and the history's timing and traffic columns: wall time,
 // seconds per phase of the coupler (interface solves, equilibrium iterations, waiting) and of
 // each participant (the time.* keys of its committed summaries, docs/protocol.md "Summary keys"),
-// how often each kind of limit controlled r_min, and the bytes moved over the links.
+// how often each kind of limit controlled r_min, and the bytes moved over the links. A restarted
+// run carries on the checkpoint's counts of controlling limits (saveState/restoreState), so its
+// run.json counts the whole run as the uninterrupted one does; the seconds and bytes are those of
+// its own processes, from their start.
 #pragma once
 
 #include <chrono>
@@ -12,6 +15,7 @@
 
 #include "base/ParticipantLink.hpp"
 #include "base/RunRecord.hpp"
+#include "base/StateArchive.hpp"
 
 namespace flexdie {
 
@@ -38,6 +42,11 @@ class RunStatistics {
 
   // run.json's counts and processes: the coupler first, then each participant in links' order.
   void fill(RunRecord& record, const std::vector<std::unique_ptr<ParticipantLink>>& links) const;
+
+  // The counts of controlling limits so far (deterministic: a restored coupler writes them again
+  // byte for byte).
+  void saveState(StateWriter& out) const;
+  void restoreState(StateReader& in);
 
  private:
   std::chrono::steady_clock::time_point start_;

@@ -13,7 +13,7 @@ import signal
 import struct
 
 MAGIC = b"FLXS"
-FORMAT_VERSION = 2  # kFormatVersion of base/StateArchive.cpp
+FORMAT_VERSION = 3  # kFormatVersion of base/StateArchive.cpp
 _INT64 = struct.Struct("=q")  # native byte order, standard size: std::int64_t as written
 
 _FNV_OFFSET = 14695981039346656037

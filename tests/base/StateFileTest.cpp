@@ -15,12 +15,12 @@ TEST(StateFile, DigestIsFnv1a64) {
 }
 
 // Reference: the header layout the Python client writes (python/flexdie/state_file.py):
-// "FLXS", int64 2 (the format version), int64 length of the role, the role (little-endian host);
+// "FLXS", int64 3 (the format version), int64 length of the role, the role (little-endian host);
 // its digest is asserted there too.
 TEST(StateFile, HeaderOfARoleIsTheOnePythonWrites) {
   const StateWriter state("right");
-  const std::string expected = std::string("FLXS") + std::string("\x02\0\0\0\0\0\0\0", 8) +
+  const std::string expected = std::string("FLXS") + std::string("\x03\0\0\0\0\0\0\0", 8) +
                                std::string("\x05\0\0\0\0\0\0\0", 8) + "right";
   EXPECT_EQ(state.bytes(), expected);
-  EXPECT_EQ(contentDigest(state.bytes()), "b4733e37f72df1d5");
+  EXPECT_EQ(contentDigest(state.bytes()), "40f6e970f07fe90e");
 }

@@ -120,6 +120,13 @@ class UninterruptedRun(unittest.TestCase):
         for name in profiles:
             self.assertTrue(filecmp.cmp(os.path.join(self.full, name), os.path.join(output, name),
                                         shallow=False), name)
+        # run.json counts the whole run: the controlling limits carried on from the checkpoint.
+        records = []
+        for folder in (self.full, output):
+            with open(os.path.join(folder, "run.json")) as f:
+                records.append(json.load(f))
+        self.assertEqual(records[0]["increments"], records[1]["increments"])
+        self.assertEqual(records[0]["controlling_limits"], records[1]["controlling_limits"])
         # With VTK output: the ParaView files and their series, the entries before the
         # checkpoint restored from the coupler's state.
         for name in sorted(os.path.basename(p) for pattern in ("*.vtp", "*.pvd")

@@ -478,7 +478,7 @@ class Checkpoints(ClientTest):
         self.assertEqual(state_file.content_digest(b""), "cbf29ce484222325")
         self.assertEqual(state_file.content_digest(b"a"), "af63dc4c8601ec8c")
         self.assertEqual(state_file.content_digest(b"foobar"), "85944171f73967e8")
-        self.assertEqual(state_file.content_digest(state_file.header("right")), "b4733e37f72df1d5")
+        self.assertEqual(state_file.content_digest(state_file.header("right")), "40f6e970f07fe90e")
 
     def test_a_commit_with_a_checkpoint_file_writes_it_before_the_next_condensation(self):
         path = []
