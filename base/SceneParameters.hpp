@@ -87,6 +87,10 @@ struct NumericsParameters {
   // The residual-force correction's divisor r_est (base/ResidualForceCorrection.hpp): the last
   // r_min clamped to [residual_step_fraction_floor, 1].
   double residual_step_fraction_floor = 0.02;
+  // A sticking contact point that would reach the friction cone within this fraction of the
+  // expected step (r_est) slips from the step's start instead of setting r5; 0 = every onset
+  // lands exactly (r5).
+  double slip_onset_lookahead = 0;
 };
 
 struct OutputParameters {

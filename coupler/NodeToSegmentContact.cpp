@@ -34,7 +34,8 @@ NodeToSegmentContact::NodeToSegmentContact(const SceneParameters& scene)
     : pair_parameters_(scene.contacts),
       normal_factor_(scene.numerics.normal_penalty_factor),
       tangential_factor_(scene.numerics.tangential_penalty_factor),
-      max_penetration_fraction_(scene.numerics.max_penetration_fraction) {
+      max_penetration_fraction_(scene.numerics.max_penetration_fraction),
+      slip_onset_lookahead_(scene.numerics.slip_onset_lookahead) {
   for (const auto& p : pair_parameters_) laws_.emplace_back(p.friction);
   for (const auto& t : scene.rigid_tools) tools_.emplace_back(t);
 }
@@ -300,7 +301,9 @@ bool NodeToSegmentContact::switchFree(ContactPoint& c) {
 // An active point's trial force increments, and its switch due at r = 0: a point with no force
 // that would pull apart separates now; a sticking point that would reach the friction cone
 // within kImmediateFraction of the trial slips now (it lies on the cone up to round-off of an
-// earlier landing; its r5 would be a zero step); a slipping point whose slip reverses sticks.
+// earlier landing; its r5 would be a zero step), and with numerics.slip_onset_lookahead L one
+// whose r5 < L r_est (within that share of a step of the expected size) does too, its stick
+// phase in the step taken as slip; a slipping point whose slip reverses sticks.
 bool NodeToSegmentContact::switchActive(ContactPoint& c) {
   const bool friction = law(c).frictional();
   forceIncrements(c);
@@ -313,7 +316,8 @@ bool NodeToSegmentContact::switchActive(ContactPoint& c) {
   const double r5 = law(c).stickSlipFraction(c);
   if (c.lambda_n <= 1e-12 * scale && c.dlambda_n < 0) {
     switchState(c, ContactState::Free);
-  } else if (friction && c.state == ContactState::Stick && r5 < kImmediateFraction) {
+  } else if (friction && c.state == ContactState::Stick &&
+             r5 < std::max(kImmediateFraction, slip_onset_lookahead_ * residualStepFraction())) {
     // On the cone (or a new contact with no force yet) and pushed outward: slips now, in the
     // direction of the trial's tangential force.
     switchState(c, ContactState::Slip);

@@ -180,6 +180,7 @@ class NodeToSegmentContact {
   std::vector<ContactPoint> points_;
   double normal_factor_, tangential_factor_;
   double max_penetration_fraction_;
+  double slip_onset_lookahead_;
   bool set_up_ = false;
   std::optional<std::vector<ContactPoint>> restored_;  // restoreState(), until prepare()
   double residual_step_fraction_ = 1;                  // the gap term's divisor, set at each commit

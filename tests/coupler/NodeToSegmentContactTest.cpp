@@ -159,6 +159,38 @@ TEST(NodeToSegmentContact, AStickingPointSlipsExactlyOnTheFrictionCone) {
   EXPECT_NEAR(contact.points()[0].lambda_t, -0.2 * contact.points()[0].lambda_n, 1e-9);
 }
 
+// numerics.slip_onset_lookahead L: the same onset at r5 ~ 0.39 after a whole step (r_est = 1)
+// slips from the step's start when r5 < L r_est (L = 0.5: solved again with the slip law, no r5
+// limit, the whole trial taken with the friction force on the cone), and is landed on exactly
+// when it is not (L = 0.3: r5 as with L = 0).
+TEST(NodeToSegmentContact, ASlipOnsetWithinTheLookaheadSlipsFromTheStepsStart) {
+  for (const double lookahead : {0.5, 0.3}) {
+    SceneParameters scene = floorScene(0.2);
+    scene.numerics.slip_onset_lookahead = lookahead;
+    NodeToSegmentContact contact(scene);
+    Eigen::Vector2d x(3.0, 0.0);
+    Step s = increment(contact, onePoint(x, {0.0, -100.0}));
+    ASSERT_EQ(s.r_min, 1.0);  // r_est of the next step: 1
+    x += s.r_min * s.d;
+    const double N = contact.points()[0].lambda_n;
+    const double beta = 1e4 * kStiffness, kb = kStiffness + beta;
+    const double r5 = 0.2 * N / (50.0 * beta / kb - 0.2 * N * kStiffness / kb);
+    ASSERT_GT(r5, 0.3);
+    ASSERT_LT(r5, 0.5);
+    s = increment(contact, onePoint(x, {50.0, 0.0}));
+    EXPECT_EQ(contact.points()[0].state, ContactState::Slip);
+    EXPECT_NEAR(contact.points()[0].lambda_t, -0.2 * contact.points()[0].lambda_n, 1e-12 * N);
+    if (lookahead > r5) {
+      EXPECT_EQ(s.resolves, 1);
+      EXPECT_EQ(s.r_min, 1.0) << s.limit;
+      EXPECT_GT(s.d.x(), 0.0);  // sliding over the whole step
+    } else {
+      EXPECT_EQ(s.limit.rfind("r5", 0), 0u) << s.limit;
+      EXPECT_NEAR(s.r_min, r5, 1e-12);
+    }
+  }
+}
+
 // A new contact (no force yet) whose first trial leaves the friction cone at once slips at
 // r = 0: the state is switched and the system solved again, never a zero-length r5 step (scene B
 // stopped with r5 = 0 at such a point). Then the friction force lies on the cone and opposes the
