@@ -91,6 +91,9 @@ struct NumericsParameters {
   // expected step (r_est) slips from the step's start instead of setting r5; 0 = every onset
   // lands exactly (r5).
   double slip_onset_lookahead = 0;
+  // The contact tangent with the geometric term of the contact force (the rotation of a
+  // deformable master segment and the sliding of the force's point along it).
+  bool contact_geometric_stiffness = false;
 };
 
 struct OutputParameters {

@@ -35,7 +35,8 @@ NodeToSegmentContact::NodeToSegmentContact(const SceneParameters& scene)
       normal_factor_(scene.numerics.normal_penalty_factor),
       tangential_factor_(scene.numerics.tangential_penalty_factor),
       max_penetration_fraction_(scene.numerics.max_penetration_fraction),
-      slip_onset_lookahead_(scene.numerics.slip_onset_lookahead) {
+      slip_onset_lookahead_(scene.numerics.slip_onset_lookahead),
+      geometric_stiffness_(scene.numerics.contact_geometric_stiffness) {
   for (const auto& p : pair_parameters_) laws_.emplace_back(p.friction);
   for (const auto& t : scene.rigid_tools) tools_.emplace_back(t);
 }
@@ -252,9 +253,48 @@ ContactContribution NodeToSegmentContact::contribution(const InterfaceSystem& sy
       }
     }
   }
+  if (geometric_stiffness_) {
+    const Eigen::Matrix2Xd x = system.points();
+    for (const auto& c : points_)
+      if (active(c) && c.master_a >= 0) addGeometricStiffness(c, x, t);
+    out.symmetric = false;
+  }
   out.K.resize(m2, m2);
   out.K.setFromTriplets(t.begin(), t.end());
   return out;
+}
+
+// The geometric part of the contact force's rate on a deformable master segment a-b (length l,
+// unit tangent t_s, normal n_s), at the point's forces lambda_n, lambda_t and f = lambda_n n +
+// lambda_t t:
+//   slave   dF_s = v n_s^T (dx_b - dx_a),               v = (lambda_t n_s - lambda_n t_s) / l
+//   master  dF_a = -(1 - xi) dF_s + f dxi,   dF_b = -xi dF_s - f dxi,
+//           dxi  = t_s^T (dx_s - (1 - xi) dx_a - xi dx_b) / l
+// (the segment's rotation turns the force, dn = -t (n^T dd) / l and dt = n (n^T dd) / l; the
+// force's point slides along the segment). The three sum to zero. Into K as -dF/dx.
+void NodeToSegmentContact::addGeometricStiffness(const ContactPoint& c, const Eigen::Matrix2Xd& x,
+                                                 std::vector<Eigen::Triplet<double>>& t) const {
+  const Eigen::Vector2d d = x.col(c.master_b) - x.col(c.master_a);
+  const double l = d.norm();
+  if (!(l > 0)) return;
+  const Eigen::Vector2d ts = d / l, ns = outwardNormal(ts, pairs_[c.pair].master_side);
+  const Eigen::Vector2d v = (c.lambda_t * ns - c.lambda_n * ts) / l;
+  const Eigen::Vector2d f = c.lambda_n * c.normal + c.lambda_t * c.tangent;
+  const Eigen::Matrix2d rotation = v * ns.transpose();     // dF_s per (dx_b - dx_a)
+  const Eigen::Matrix2d sliding = f * ts.transpose() / l;  // f dxi per unit of du_rel
+  const Eigen::Index ids[3] = {c.slave, c.master_a, c.master_b};
+  // dF_i = sum_j A_ij dx_j; rows: slave, a, b; columns: slave, a, b.
+  const double w_rel[3] = {1.0, -(1 - c.xi), -c.xi};  // du_rel = sum w_rel_j dx_j
+  const double w_rot[3] = {0.0, -1.0, 1.0};           // dd = dx_b - dx_a
+  const double w_out[3] = {1.0, -(1 - c.xi), -c.xi};  // share of dF_s
+  const double w_slide[3] = {0.0, 1.0, -1.0};         // share of f dxi
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) {
+      const Eigen::Matrix2d A = w_out[i] * w_rot[j] * rotation + w_slide[i] * w_rel[j] * sliding;
+      for (int r = 0; r < 2; ++r)
+        for (int s = 0; s < 2; ++s)
+          if (A(r, s) != 0) t.emplace_back(2 * ids[i] + r, 2 * ids[j] + s, -A(r, s));
+    }
 }
 
 void NodeToSegmentContact::switchState(ContactPoint& c, ContactState to) {

@@ -168,6 +168,10 @@ class NodeToSegmentContact {
   bool switchActive(ContactPoint& c);
   std::string describe(const ContactPoint& c) const;
   void relativeMotion(ContactPoint& c, const Eigen::VectorXd& d) const;
+  // numerics.contact_geometric_stiffness: the rotation and sliding terms of c's force on its
+  // master segment into the triplets of K.
+  void addGeometricStiffness(const ContactPoint& c, const Eigen::Matrix2Xd& x,
+                             std::vector<Eigen::Triplet<double>>& t) const;
   void forceIncrements(ContactPoint& c) const {
     law(c).forceIncrements(c, c.gap, residualStepFraction());
   }
@@ -181,6 +185,7 @@ class NodeToSegmentContact {
   double normal_factor_, tangential_factor_;
   double max_penetration_fraction_;
   double slip_onset_lookahead_;
+  bool geometric_stiffness_;
   bool set_up_ = false;
   std::optional<std::vector<ContactPoint>> restored_;  // restoreState(), until prepare()
   double residual_step_fraction_ = 1;                  // the gap term's divisor, set at each commit

@@ -147,6 +147,8 @@ void readCoupling(const SceneReader& in, const Node& root, SceneParameters& scen
     num.equilibrium_iterations =
         in.integer(n, "equilibrium_iterations", {0, 10}, num.equilibrium_iterations);
     num.residual_tolerance = in.number(n, "residual_tolerance", {0, 1.0}, num.residual_tolerance);
+    num.contact_geometric_stiffness =
+        in.flag(n, "contact_geometric_stiffness", num.contact_geometric_stiffness);
     num.slip_onset_lookahead =
         in.number(n, "slip_onset_lookahead", {0.0, 1.0}, num.slip_onset_lookahead);
     num.residual_step_fraction_floor =

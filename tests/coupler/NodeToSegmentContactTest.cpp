@@ -441,3 +441,75 @@ TEST(NodeToSegmentContact, TheGapsRateFollowsTheGeometryUnderASmoothedNormal) {
     EXPECT_NEAR(rate, geometric - (motion.y() == 0 ? slide_tilt : 0.0), 1e-8);
   }
 }
+
+// numerics.contact_geometric_stiffness: the geometric part of the contact tangent is -dF/dx of
+// the point's forces at fixed lambda_n, lambda_t, F = (f, -(1 - xi) f, -xi f) on (slave, a, b)
+// with f = lambda_n n + lambda_t t of the straight segment a-b and xi the slave's projection on
+// it; checked against central differences of F (a tilted two-point master, so that the normal is
+// the segment's own, and a slave pressed into it at xi = 0.3 with friction).
+TEST(NodeToSegmentContact, TheGeometricStiffnessIsTheDerivativeOfTheContactForces) {
+  SceneParameters scene;
+  scene.contacts.push_back({"die.top", "sheet.bottom", 0.3});
+  scene.numerics.normal_penalty_factor = 1e4;
+  scene.numerics.tangential_penalty_factor = 1e4;
+  const Eigen::Vector2d xa0(0.0, 0.0), xb0(10.0, 2.0);
+  const auto system = [](const Eigen::Vector2d& xa, const Eigen::Vector2d& xb,
+                         const Eigen::Vector2d& xs, const Eigen::Vector2d& load) {
+    CondensedSystem sheet;
+    sheet.S = kStiffness * Eigen::MatrixXd::Identity(4, 4);
+    sheet.g = Eigen::VectorXd::Zero(4);
+    sheet.geometry.points.resize(2, 2);
+    sheet.geometry.points << xa, xb;
+    sheet.geometry.G.resize(4, 4);
+    sheet.geometry.G.setIdentity();
+    sheet.geometry.surfaces.push_back({"bottom", {0, 1}, -1, 0.0});
+    CondensedSystem die;
+    die.S = kStiffness * Eigen::Matrix2d::Identity();
+    die.g = load;
+    die.geometry.points = xs;
+    die.geometry.G.resize(2, 2);
+    die.geometry.G.setIdentity();
+    die.geometry.surfaces.push_back({"top", {0}, +1, 0.0});
+    return InterfaceSystem({"sheet", "die"}, {sheet, die});
+  };
+  const Eigen::Vector2d d = (xb0 - xa0).normalized(), n(d.y(), -d.x());  // outward: below
+  Eigen::Vector2d xs = xa0 + 0.3 * (xb0 - xa0) + 1e-9 * n;
+  NodeToSegmentContact plain(scene);
+  scene.numerics.contact_geometric_stiffness = true;
+  NodeToSegmentContact geometric(scene);
+  for (NodeToSegmentContact* contact : {&plain, &geometric}) {
+    // Pressed up into the master and pushed along it: in contact with lambda_n, lambda_t.
+    increment(*contact, system(xa0, xb0, xs, -200.0 * n + 30.0 * d));
+  }
+  const ContactPoint& c = geometric.points()[0];
+  ASSERT_NE(c.state, ContactState::Free);
+  ASSERT_GT(c.lambda_n, 0.0);
+  const InterfaceSystem at = system(xa0, xb0, xs, Eigen::Vector2d::Zero());
+  plain.prepare(at);
+  geometric.prepare(at);
+  const Eigen::MatrixXd K_geo =
+      Eigen::MatrixXd(geometric.contribution(at).K) - Eigen::MatrixXd(plain.contribution(at).K);
+  // Global points: sheet a = 0, b = 1, die slave = 2.
+  const double ln = c.lambda_n, lt = c.lambda_t;
+  const auto forces = [&](const Eigen::VectorXd& X) {
+    const Eigen::Vector2d a = X.segment<2>(0), b = X.segment<2>(2), s = X.segment<2>(4);
+    const double l = (b - a).norm();
+    const Eigen::Vector2d t = (b - a) / l, nn(t.y(), -t.x());
+    const double xi = (s - a).dot(b - a) / (l * l);
+    const Eigen::Vector2d f = ln * nn + lt * t;
+    Eigen::VectorXd F(6);
+    F << -(1 - xi) * f, -xi * f, f;
+    return F;
+  };
+  Eigen::VectorXd X(6);
+  X << xa0, xb0, xs;
+  const double eps = 1e-6;
+  for (int j = 0; j < 6; ++j) {
+    Eigen::VectorXd up = X, down = X;
+    up(j) += eps;
+    down(j) -= eps;
+    const Eigen::VectorXd dF = (forces(up) - forces(down)) / (2 * eps);
+    for (int i = 0; i < 6; ++i)
+      EXPECT_NEAR(K_geo(i, j), -dF(i), 1e-6 * ln) << "row " << i << " column " << j;
+  }
+}
