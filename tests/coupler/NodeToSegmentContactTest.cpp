@@ -248,12 +248,15 @@ namespace {
 // A die point (stiffness ks, G = I) under the middle of a two-point sheet bottom face (0, 0) to
 // (10, 0), outward normal -z, each sheet point of stiffness km: the contact point at xi = 0.5
 // moves by lambda / (2 km) under a normal force lambda. `die_g`: the die point's trial load.
-InterfaceSystem dieUnderSheet(double t0, double ks, double km, const Eigen::Vector2d& die_point,
-                              const Eigen::Vector2d& die_g) {
+// The same under a two-point sheet bottom face from xa to xb.
+InterfaceSystem dieUnderSegment(const Eigen::Vector2d& xa, const Eigen::Vector2d& xb, double t0,
+                                double ks, double km, const Eigen::Vector2d& die_point,
+                                const Eigen::Vector2d& die_g) {
   CondensedSystem sheet;
   sheet.S = km * Eigen::Matrix4d::Identity();
   sheet.g = Eigen::Vector4d::Zero();
-  sheet.geometry.points = (Eigen::Matrix2Xd(2, 2) << 0.0, 10.0, 0.0, 0.0).finished();
+  sheet.geometry.points.resize(2, 2);
+  sheet.geometry.points << xa, xb;
   sheet.geometry.G.resize(4, 4);
   sheet.geometry.G.setIdentity();
   sheet.geometry.surfaces.push_back({"bottom", {0, 1}, -1, t0});
@@ -265,6 +268,11 @@ InterfaceSystem dieUnderSheet(double t0, double ks, double km, const Eigen::Vect
   die.geometry.G.setIdentity();
   die.geometry.surfaces.push_back({"top", {0}, +1, 0.0});
   return InterfaceSystem({"sheet", "die"}, {sheet, die});
+}
+
+InterfaceSystem dieUnderSheet(double t0, double ks, double km, const Eigen::Vector2d& die_point,
+                              const Eigen::Vector2d& die_g) {
+  return dieUnderSegment({0.0, 0.0}, {10.0, 0.0}, t0, ks, km, die_point, die_g);
 }
 
 }  // namespace
@@ -455,22 +463,7 @@ TEST(NodeToSegmentContact, TheGeometricStiffnessIsTheDerivativeOfTheContactForce
   const Eigen::Vector2d xa0(0.0, 0.0), xb0(10.0, 2.0);
   const auto system = [](const Eigen::Vector2d& xa, const Eigen::Vector2d& xb,
                          const Eigen::Vector2d& xs, const Eigen::Vector2d& load) {
-    CondensedSystem sheet;
-    sheet.S = kStiffness * Eigen::MatrixXd::Identity(4, 4);
-    sheet.g = Eigen::VectorXd::Zero(4);
-    sheet.geometry.points.resize(2, 2);
-    sheet.geometry.points << xa, xb;
-    sheet.geometry.G.resize(4, 4);
-    sheet.geometry.G.setIdentity();
-    sheet.geometry.surfaces.push_back({"bottom", {0, 1}, -1, 0.0});
-    CondensedSystem die;
-    die.S = kStiffness * Eigen::Matrix2d::Identity();
-    die.g = load;
-    die.geometry.points = xs;
-    die.geometry.G.resize(2, 2);
-    die.geometry.G.setIdentity();
-    die.geometry.surfaces.push_back({"top", {0}, +1, 0.0});
-    return InterfaceSystem({"sheet", "die"}, {sheet, die});
+    return dieUnderSegment(xa, xb, 0.0, kStiffness, kStiffness, xs, load);
   };
   const Eigen::Vector2d d = (xb0 - xa0).normalized(), n(d.y(), -d.x());  // outward: below
   Eigen::Vector2d xs = xa0 + 0.3 * (xb0 - xa0) + 1e-9 * n;
