@@ -4,10 +4,9 @@ schema and coarsened here (die 12 x 10 nodes and 16 sheet elements for scene A v
 and 26 for scene B's), to the case's own target h; H6 keeps its own resolutions: the quarter one
 runs as it is, the 4x one runs 3 increments (~8 s each). Every variant must reach its target h
 exactly, every row of history.csv must be finite, and the largest contact penetration within
-1 % of t0. Two do not reach it yet and are marked expected failures (H1 at nu = 0.4999: the
-penetration guard at h = 29.34; H5: r2 at h = 18.1; docs/validation-coupled.md, "The die's
-corner"); unittest reports them as such and fails the suite once they pass, so the mark must go
-then. A run that
+1 % of t0. Two do not reach it yet (H1 at nu = 0.4999: the penetration guard at h = 29.34; H5:
+r2 at h = 18.1; docs/validation-coupled.md, "The die's corner"): as open cases they must reach
+it or stop with their diagnostic past a regression floor (OpenCase). A run that
 breaks down instead must exit non-zero with a diagnostic naming the increment: the guard test
 provokes one (a penalty 1000x too small) and checks the message and that history.csv is kept.
 The full-resolution outcomes are measured by `./flexdie bench --hard` (docs/validation.md).
@@ -110,20 +109,40 @@ class H1DieNu0499(HardCase, unittest.TestCase):
     name = "h1_nu0499"
 
 
-class H1DieNu04999(HardCase, unittest.TestCase):
-    """Not yet: the penetration guard stops it at h = 29.34 (1.23 % of t0 at increment 677, in
-    one increment from 3e-5 mm, near the clamp of the 16-element sheet). It reached h = 30 with
-    0.64 % before the gap's rate went along the segment's normal (NodeToSegmentContact); at full
-    resolution it reaches h = 30 with 0.075 %."""
-    name = "h1_nu04999"
+class OpenCase:
+    """A variant that does not reach its target yet (issue 21): it must reach it, or stop past
+    `floor` with the diagnostic `stop` naming its increment: the last history row's + `offset`
+    (the penetration guard names the committed row that broke the bound, 0; an r_min stop the
+    increment that could not be taken, 1). The floor is where it stops today less a margin for
+    another machine's rounding."""
+    floor = None
+    stop = None
+    offset = 1
 
-    @unittest.expectedFailure
     def test_outcome(self):
-        super().test_outcome()
+        if self.proc.returncode == 0:
+            return super().test_outcome()
+        print("%s: open case, stopped at h = %s" % (self.name, self.rows[-1]["h"]))
+        self.assertIn(self.stop, self.proc.stderr)
+        self.assertIn("increment %d: " % (int(self.rows[-1]["increment"]) + self.offset),
+                      self.proc.stderr)
+        self.assertGreater(float(self.rows[-1]["h"]), self.floor)
 
-    @unittest.expectedFailure
+
+class H1DieNu04999(OpenCase, HardCase, unittest.TestCase):
+    """Open: the penetration guard stops it at h = 29.34 (1.23 % of t0 at increment 677, in one
+    increment from 3e-5 mm, near the clamp of the 16-element sheet). It reached h = 30 with
+    0.64 % before the gap's rate went along the segment's normal (NodeToSegmentContact); at full
+    resolution it reaches h = 30 with 0.075 %. The rows before the stop keep the bound."""
+    name = "h1_nu04999"
+    floor = 25.0
+    stop = "exceeds numerics.max_penetration_fraction"
+    offset = 0
+
     def test_penetration_stays_below_one_percent_of_t0(self):
-        super().test_penetration_stays_below_one_percent_of_t0()
+        rows = self.rows if self.proc.returncode == 0 else self.rows[:-1]
+        worst = max(float(r["contact.max_penetration"]) for r in rows)
+        self.assertLessEqual(worst, 0.01 * sheet_of(self.scene).thickness)
 
 
 class H2ThinSheet(HardCase, unittest.TestCase):
@@ -138,14 +157,12 @@ class H4PerturbedCloud(HardCase, unittest.TestCase):
     name = "h4_perturbed_cloud"
 
 
-class H5SoftDie(HardCase, unittest.TestCase):
-    """Not yet: r_min falls below min_step_fraction at h = 18.1 (r2 at a top-face node of the
-    die, whose tangent has negative modes along the top face under |p| ~ 10 G)."""
+class H5SoftDie(OpenCase, HardCase, unittest.TestCase):
+    """Open: r_min falls below min_step_fraction at h = 18.1 (r2 at a top-face node of the die,
+    whose tangent has negative modes along the top face under |p| ~ 10 G)."""
     name = "h5_soft_die"
-
-    @unittest.expectedFailure
-    def test_outcome(self):
-        super().test_outcome()
+    floor = 15.0
+    stop = "below min_step_fraction"
 
 
 class HypoelasticDie(HardCase, unittest.TestCase):
