@@ -274,6 +274,27 @@ TEST(SceneLoader, CheckpointEverySecondsIsNonNegative) {
   EXPECT_EQ(parseScene(kChain, "s").output.checkpoint_every_seconds, 60.0);  // the default
 }
 
+// The contact options of numerics: the slip-onset lookahead within [0, 1], read with its default
+// 0 (every onset landed on, r5); the contact's geometric stiffness off unless set.
+TEST(SceneLoader, ContactNumericsAreReadWithTheirRanges) {
+  const std::string e =
+      sceneError(std::string(kChain) + "numerics { slip_onset_lookahead: 1.5 }\n");
+  EXPECT_NE(e.find("numerics.slip_onset_lookahead = 1.5 lies outside [0, 1]"), std::string::npos)
+      << e;
+  const SceneParameters set =
+      parseScene(std::string(kChain) +
+                     "numerics { slip_onset_lookahead: 0.25 contact_geometric_stiffness: true }\n",
+                 "s");
+  EXPECT_EQ(set.numerics.slip_onset_lookahead, 0.25);
+  EXPECT_TRUE(set.numerics.contact_geometric_stiffness);
+  const SceneParameters plain = parseScene(kChain, "s");
+  EXPECT_EQ(plain.numerics.slip_onset_lookahead, 0.0);
+  EXPECT_FALSE(plain.numerics.contact_geometric_stiffness);
+  EXPECT_EQ(loadScene(flexdie::test::sourceTree() + "/cases/ss321_polyurethane.textproto")
+                .numerics.slip_onset_lookahead,
+            1.0);  // scene B's choice (docs/validation-coupled.md, "Scene B to h = 35")
+}
+
 TEST(SceneLoader, MissingEndConditionIsAnError) {
   const std::string e = sceneError(R"(name: "t"
 participant { role: "a" }
