@@ -30,13 +30,10 @@ import json
 import math
 import os
 import re
-import subprocess
 import sys
-import time
-
-from google.protobuf import text_format
 
 import scene_pb2
+from flexdie_bench import dofs, fit_exponent, profile_at, read, run_once
 from flexdie_reference import bodies, load_scene
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -59,56 +56,31 @@ def refine(base, k):
     return s
 
 
-def dofs(scene):
-    die, sheet = bodies(scene)
-    return 2 * die.nodes_radial * die.nodes_axial + 3 * (sheet.elements + 1)
-
-
 def run(args, scene, folder):
+    """flexdie_bench's run of the scene in `folder`, with the coupler's own wall time (run.json)."""
     done = os.path.join(folder, "convergence.json")
     if args.reuse and os.path.exists(done):
         with open(done) as f:
             return json.load(f)
-    os.makedirs(folder, exist_ok=True)
-    path = os.path.join(folder, "scene.textproto")
-    with open(path, "w") as f:
-        f.write(text_format.MessageToString(scene))
-    started = time.time()
-    with open(os.path.join(folder, "coupler.log"), "w") as log:
-        rc = subprocess.call([os.path.join(args.build, "bin", "flexdie-coupler"), "--scene", path,
-                              "--launch", "--output", folder], stdout=log, stderr=log)
-    result = {"rc": rc, "wall": time.time() - started}
+    result = run_once(args, scene, folder, float("inf"))
     with open(os.path.join(folder, "run.json")) as f:
         record = json.load(f)
     coupler = [p for p in record["processes"] if p["role"] == "coupler"]
-    result["coupler_seconds"] = float(coupler[0]["wall_time_s"]) if coupler else result["wall"]
+    result["coupler_seconds"] = float(coupler[0]["wall_time_s"]) if coupler else result["wall_s"]
     with open(done, "w") as f:
         json.dump(result, f)
     return result
 
 
 def at_height(folder, h):
-    """(history row landed on h, the profile t(r0) there) or None if the run did not reach h."""
-    with open(os.path.join(folder, "history.csv")) as f:
-        rows = list(csv.DictReader(f))
-    hit = [r for r in rows if abs(float(r["h"]) - h) <= 1e-6 * max(1.0, h)]
-    tag = ("%g" % h)
-    path = os.path.join(folder, "profile_h%s.csv" % tag)
-    if not hit or not os.path.exists(path):
+    """(history row landed on h, the profile rows there, in r0 order) or None if the run did not
+    reach h."""
+    hit = [r for r in read(os.path.join(folder, "history.csv"))
+           if abs(float(r["h"]) - h) <= 1e-6 * max(1.0, h)]
+    profile = read(os.path.join(folder, "profile_h%g.csv" % h))
+    if not hit or not profile:
         return None
-    with open(path) as f:
-        profile = sorted((float(p["r0"]), float(p["t"])) for p in csv.DictReader(f))
-    return hit[0], profile, len(rows)
-
-
-def interpolate(profile, r0):
-    xs = [p[0] for p in profile]
-    for i in range(1, len(xs)):
-        if r0 <= xs[i]:
-            a, b = profile[i - 1], profile[i]
-            w = (r0 - a[0]) / (b[0] - a[0]) if b[0] > a[0] else 0.0
-            return a[1] + w * (b[1] - a[1])
-    return profile[-1][1]
+    return hit[0], profile
 
 
 def rms(a, b):
@@ -160,9 +132,9 @@ def main():
             got = at_height(folder, h)
             if got is None:
                 continue
-            row, profile, _ = got
+            row, profile = got
             values[k] = {"force": float(row["piston_force"]), "pole": float(row["pole_thickness"]),
-                         "profile": [interpolate(profile, r) for r in grid],
+                         "profile": [profile_at(profile, r) for r in grid],
                          "increment": int(row["increment"]), "dofs": dofs(scene),
                          "seconds": result["coupler_seconds"]}
         finest = values[max(values)]["profile"] if values else None
@@ -218,13 +190,9 @@ def print_table(h, values, runs, factors):
 
 
 def print_cost(runs):
-    pts = [(math.log(dofs(s)), math.log(r["coupler_seconds"])) for k, s, f, r in runs
-           if r["rc"] == 0 and r["coupler_seconds"] > 0]
-    if len(pts) < 2:
+    slope = fit_exponent([(dofs(s), r["coupler_seconds"]) for k, s, f, r in runs if r["rc"] == 0])
+    if slope is None:
         return
-    n = len(pts)
-    mx, my = sum(p[0] for p in pts) / n, sum(p[1] for p in pts) / n
-    slope = sum((x - mx) * (y - my) for x, y in pts) / sum((x - mx) ** 2 for x, y in pts)
     print("\nCost: coupler wall time ~ DOFs^%.2f (least squares over k = %s)"
           % (slope, ", ".join("%g" % k for k, s, f, r in runs if r["rc"] == 0)))
     for k, s, f, r in runs:
