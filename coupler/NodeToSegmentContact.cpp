@@ -233,8 +233,11 @@ ContactContribution NodeToSegmentContact::contribution(const InterfaceSystem& sy
   std::vector<Eigen::Triplet<double>> t;
   ContactContribution out;
   out.f = Eigen::VectorXd::Zero(m2);
+  const Eigen::Matrix2Xd x = geometric_stiffness_ ? system.points() : Eigen::Matrix2Xd();
+  if (geometric_stiffness_) out.symmetric = false;
   for (const auto& c : points_) {
     if (!active(c)) continue;
+    if (geometric_stiffness_ && c.master_a >= 0) addGeometricStiffness(c, x, t);
     const Eigen::Matrix2d E = law(c).tangent(c, c.normal, c.tangent, c.gap_rate);
     if (law(c).unsymmetric(c) || c.gap_rate != c.normal) out.symmetric = false;
     const Eigen::Vector2d f =
@@ -252,12 +255,6 @@ ContactContribution NodeToSegmentContact::contribution(const InterfaceSystem& sy
             if (E(i, j) != 0) t.emplace_back(2 * p + i, 2 * q + j, wp * wq * E(i, j));
       }
     }
-  }
-  if (geometric_stiffness_) {
-    const Eigen::Matrix2Xd x = system.points();
-    for (const auto& c : points_)
-      if (active(c) && c.master_a >= 0) addGeometricStiffness(c, x, t);
-    out.symmetric = false;
   }
   out.K.resize(m2, m2);
   out.K.setFromTriplets(t.begin(), t.end());

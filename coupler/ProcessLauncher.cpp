@@ -164,8 +164,8 @@ std::vector<std::string> ProcessLauncher::stopLeftovers(const std::string& pid_f
       running.emplace_back(role, pid_t(pid));
     }
   std::vector<std::string> stopped;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(grace_s);
   for (const auto& [who, p] : running) {
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(grace_s);
     while (connectedTo(p, endpoint) && std::chrono::steady_clock::now() < deadline)
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     if (connectedTo(p, endpoint)) kill(p, SIGKILL);

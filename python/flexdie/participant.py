@@ -65,7 +65,6 @@ from . import state_file
 
 COUPLER = "coupler"
 POLL_SLICE_MS = 50          # as the C++ client: poll in slices, look at the monitor in between
-
 LINGER_MS = 2000
 DEFAULT_HANDSHAKE_TIMEOUT_S = 30.0  # the scene's numerics.handshake_timeout_s default
 

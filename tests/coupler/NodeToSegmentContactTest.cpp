@@ -26,16 +26,28 @@ SceneParameters floorScene(double friction) {
   return scene;
 }
 
+// A participant's block whose interface DOFs are its points' displacements (G = I), each point a
+// spring of `stiffness` in r and z (S = stiffness I), with trial load `g` (none: zero) and one
+// surface through all its points.
+CondensedSystem pointsBlock(const Eigen::Matrix2Xd& points, double stiffness, const char* surface,
+                            int outward_side, double thickness = 0.0,
+                            const Eigen::VectorXd& g = Eigen::VectorXd()) {
+  const Eigen::Index n = 2 * points.cols();
+  CondensedSystem c;
+  c.S = stiffness * Eigen::MatrixXd::Identity(n, n);
+  c.g = g.size() ? g : Eigen::VectorXd::Zero(n);
+  c.geometry.points = points;
+  c.geometry.G.resize(n, n);
+  c.geometry.G.setIdentity();
+  std::vector<int> all(points.cols());
+  for (int i = 0; i < int(all.size()); ++i) all[i] = i;
+  c.geometry.surfaces.push_back({surface, all, outward_side, thickness});
+  return c;
+}
+
 // The one-point participant at `position` with trial load `g`.
 InterfaceSystem onePoint(const Eigen::Vector2d& position, const Eigen::Vector2d& g) {
-  CondensedSystem c;
-  c.S = kStiffness * Eigen::Matrix2d::Identity();
-  c.g = g;
-  c.geometry.points = position;
-  c.geometry.G.resize(2, 2);
-  c.geometry.G.setIdentity();
-  c.geometry.surfaces.push_back({"face", {0}, -1});
-  return InterfaceSystem({"pt"}, {c});
+  return InterfaceSystem({"pt"}, {pointsBlock(position, kStiffness, "face", -1, 0.0, g)});
 }
 
 struct Step {
@@ -214,22 +226,13 @@ TEST(NodeToSegmentContact, ANewContactOutsideTheConeSlipsAtOnceNotAZeroStep) {
 TEST(NodeToSegmentContact, ASlaveBeyondTheMastersEndHasNoPartner) {
   SceneParameters scene;
   scene.contacts.push_back({"die.top", "sheet.bottom", 0.0});
-  CondensedSystem sheet;
-  sheet.S = kStiffness * Eigen::Matrix4d::Identity();
-  sheet.g = Eigen::Vector4d::Zero();
-  sheet.geometry.points = (Eigen::Matrix2Xd(2, 2) << 0.0, 10.0, 0.0, 0.0).finished();
-  sheet.geometry.G.resize(4, 4);
-  sheet.geometry.G.setIdentity();
-  sheet.geometry.surfaces.push_back({"bottom", {0, 1}, -1});
-  CondensedSystem die;
-  die.S = kStiffness * Eigen::MatrixXd::Identity(6, 6);
-  die.g = Eigen::VectorXd::Zero(6);
+  const CondensedSystem sheet = pointsBlock(
+      (Eigen::Matrix2Xd(2, 2) << 0.0, 10.0, 0.0, 0.0).finished(), kStiffness, "bottom", -1);
   // Inside; 0.5 % of the segment beyond the end (within the 5 % extension: projects onto the
   // end node, as the die's corner under a clamped sheet edge); 10 % beyond (no partner).
-  die.geometry.points = (Eigen::Matrix2Xd(2, 3) << 5.0, 10.05, 11.0, -0.1, -0.02, -0.02).finished();
-  die.geometry.G.resize(6, 6);
-  die.geometry.G.setIdentity();
-  die.geometry.surfaces.push_back({"top", {0, 1, 2}, +1});
+  const CondensedSystem die =
+      pointsBlock((Eigen::Matrix2Xd(2, 3) << 5.0, 10.05, 11.0, -0.1, -0.02, -0.02).finished(),
+                  kStiffness, "top", +1);
   const InterfaceSystem system({"sheet", "die"}, {sheet, die});
   NodeToSegmentContact contact(scene);
   contact.prepare(system);
@@ -252,22 +255,10 @@ namespace {
 InterfaceSystem dieUnderSegment(const Eigen::Vector2d& xa, const Eigen::Vector2d& xb, double t0,
                                 double ks, double km, const Eigen::Vector2d& die_point,
                                 const Eigen::Vector2d& die_g) {
-  CondensedSystem sheet;
-  sheet.S = km * Eigen::Matrix4d::Identity();
-  sheet.g = Eigen::Vector4d::Zero();
-  sheet.geometry.points.resize(2, 2);
-  sheet.geometry.points << xa, xb;
-  sheet.geometry.G.resize(4, 4);
-  sheet.geometry.G.setIdentity();
-  sheet.geometry.surfaces.push_back({"bottom", {0, 1}, -1, t0});
-  CondensedSystem die;
-  die.S = ks * Eigen::Matrix2d::Identity();
-  die.g = die_g;
-  die.geometry.points = die_point;
-  die.geometry.G.resize(2, 2);
-  die.geometry.G.setIdentity();
-  die.geometry.surfaces.push_back({"top", {0}, +1, 0.0});
-  return InterfaceSystem({"sheet", "die"}, {sheet, die});
+  Eigen::Matrix2Xd sheet_points(2, 2);
+  sheet_points << xa, xb;
+  return InterfaceSystem({"sheet", "die"}, {pointsBlock(sheet_points, km, "bottom", -1, t0),
+                                            pointsBlock(die_point, ks, "top", +1, 0.0, die_g)});
 }
 
 InterfaceSystem dieUnderSheet(double t0, double ks, double km, const Eigen::Vector2d& die_point,
@@ -402,21 +393,11 @@ TEST(NodeToSegmentContact, TheGapsRateFollowsTheGeometryUnderASmoothedNormal) {
   SceneParameters scene;
   scene.contacts.push_back({"die.top", "sheet.bottom", 0.0});
   const auto system = [](const Eigen::Vector2d& slave) {
-    CondensedSystem sheet;
-    sheet.S = kStiffness * Eigen::MatrixXd::Identity(6, 6);
-    sheet.g = Eigen::VectorXd::Zero(6);
-    sheet.geometry.points = (Eigen::Matrix2Xd(2, 3) << 0.0, 10.0, 20.0, 0.0, 0.0, 10.0).finished();
-    sheet.geometry.G.resize(6, 6);
-    sheet.geometry.G.setIdentity();
-    sheet.geometry.surfaces.push_back({"bottom", {0, 1, 2}, -1, 0.2});
-    CondensedSystem die;
-    die.S = kStiffness * Eigen::Matrix2d::Identity();
-    die.g = Eigen::Vector2d::Zero();
-    die.geometry.points = slave;
-    die.geometry.G.resize(2, 2);
-    die.geometry.G.setIdentity();
-    die.geometry.surfaces.push_back({"top", {0}, +1, 0.0});
-    return InterfaceSystem({"sheet", "die"}, {sheet, die});
+    return InterfaceSystem(
+        {"sheet", "die"},
+        {pointsBlock((Eigen::Matrix2Xd(2, 3) << 0.0, 10.0, 20.0, 0.0, 0.0, 10.0).finished(),
+                     kStiffness, "bottom", -1, 0.2),
+         pointsBlock(slave, kStiffness, "top", +1)});
   };
   const Eigen::Vector2d xs(7.5, -0.01);
   const double h = 0.01;

@@ -131,9 +131,8 @@ class OpenCase:
 
 class H1DieNu04999(OpenCase, HardCase, unittest.TestCase):
     """Open: the penetration guard stops it at h = 29.34 (1.23 % of t0 at increment 677, in one
-    increment from 3e-5 mm, near the clamp of the 16-element sheet). It reached h = 30 with
-    0.64 % before the gap's rate went along the segment's normal (NodeToSegmentContact); at full
-    resolution it reaches h = 30 with 0.075 %. The rows before the stop keep the bound."""
+    increment from 3e-5 mm, where a die point passes a node of the 16-element sheet; at full
+    resolution it reaches h = 30 with 0.075 %). The rows before the stop keep the bound."""
     name = "h1_nu04999"
     floor = 25.0
     stop = "exceeds numerics.max_penetration_fraction"
@@ -253,7 +252,7 @@ class H6FourTimesResolution(HardCase, unittest.TestCase):
 class PenetrationGuard(unittest.TestCase):
     """A penetration bound the penalty cannot keep (max_penetration_fraction at its lower limit
     1e-6: 2e-7 mm of H2's t0): the run must stop with the diagnostic, naming the increment, not
-    carry on with a wrong answer. (A penalty 1000x below the default no longer provokes it: the
+    carry on with a wrong answer. (A penalty 1000x below the default does not provoke it: the
     thin pair's raised penalty restores what the bound needs, and the run reaches h = 8.)"""
 
     def test_a_run_whose_contact_does_not_hold_stops_with_a_diagnostic(self):
